@@ -29,7 +29,7 @@ _TITLES = {
     "agent_location": "Where the agent is",
 }
 
-_ADVICE: dict[tuple[str, Change], str] = {
+_ADVICE: dict[tuple[str, ...], str] = {
     ("distance_to_monster", "farther"): (
         "Keep well away from the monster: wait or go around when it is near, "
         "even if it takes longer."
@@ -37,6 +37,10 @@ _ADVICE: dict[tuple[str, Change], str] = {
     ("distance_to_hole", "farther"): (
         "Stay well clear of the holes: choose paths that do not pass right next to a hole, "
         "even if they are longer, because a slip next to a hole can end the game."
+    ),
+    ("distance_to_hole", "farther", "no slip"): (
+        "Stay clear of the holes: never step into one, and where two ways are as short, "
+        "take the one that keeps a cell between you and the holes."
     ),
     ("distance_to_goal", "closer"): (
         "Head for the goal in every game: make each move bring you nearer to it, "
@@ -149,16 +153,25 @@ def _results(evaluation: EvaluationResult, previous: tuple[EvaluationResult, ...
     return text
 
 
+def _advice(feature: str, change: Change, slip: float) -> str | None:
+    """The advice for one change, in words that fit the world (no slips when slip is 0)."""
+    if slip <= 0 and (feature, change, "no slip") in _ADVICE:
+        return _ADVICE[(feature, change, "no slip")]
+    return _ADVICE.get((feature, change))
+
+
 def offline_recommendations(
     summary: tuple[FeatureSummary, ...],
     catalogue: FeatureCatalogue,
     evaluation: EvaluationResult | None = None,
+    *,
+    slip: float,
 ) -> tuple[Recommendation, ...]:
     """The changes to ask for: every feature whose effect is wrong, then every one ignored,
     then every danger the agent still loses many games to (`OUTCOME_ADVICE_RATE`).
 
     Only features with an intent get one, always toward the intent, so the advice is never
-    harmful (never `closer` to a hole or the monster).
+    harmful (never `closer` to a hole or the monster). `slip` picks the advice's wording.
     """
     wrong: list[FeatureSummary] = []
     ignored: list[FeatureSummary] = []
@@ -174,7 +187,7 @@ def offline_recommendations(
     out = []
     for item in ordered:
         change = _change_for(catalogue.intent_of(item.name))  # type: ignore[arg-type]
-        advice = _ADVICE.get((item.name, change))
+        advice = _advice(item.name, change, slip)
         if advice is None:
             thing = OBJECT_OF.get(item.name, item.name.replace("_", " "))
             advice = f"Stay {change} to {thing} in your games."
@@ -188,7 +201,7 @@ def offline_recommendations(
         if rate >= OUTCOME_ADVICE_RATE and feature in names and feature not in asked:
             advice = (
                 f"The agent {what} in {rate:.0%} of its games, so it has not learned enough "
-                f"about this yet. {_ADVICE[(feature, 'farther')]}"
+                f"about this yet. {_advice(feature, 'farther', slip)}"
             )
             out.append(Recommendation(feature=feature, change="farther", advice=advice))
     return tuple(out)
@@ -204,7 +217,9 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
     meaning = [f"- **{_title(item.name)}**: {catalogue.description(item.name)}" for item in summary]
     by_importance = sorted(summary, key=lambda item: -item.mean_abs)
     readings = [_reading(item, catalogue.intent_of(item.name), total) for item in by_importance]
-    recommendations = offline_recommendations(summary, catalogue, context.evaluation)
+    recommendations = offline_recommendations(
+        summary, catalogue, context.evaluation, slip=context.world.slip
+    )
     if recommendations:
         changes = [f"- {rec.advice}" for rec in recommendations]
     else:

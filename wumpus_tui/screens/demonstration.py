@@ -19,6 +19,7 @@ from textual.widgets import Footer, Static
 
 from engine.session import session_status
 from wumpus_tui.episode import YOUR_OUTCOME_WORDS, LiveEpisode, episode_seed
+from wumpus_tui.reminders import reminder_text
 from wumpus_tui.widgets.world_grid import WorldGrid
 
 LEGEND = "A you   M monster   H hole   G goal\n+ the monster's path   S start"
@@ -65,7 +66,19 @@ class DemonstrationScreen(Screen[None]):
                 yield Static(id="demo-last")
                 yield Static(LEGEND, id="legend")
                 yield Static(self._goal_text(), id="demo-goal")
+                reminder = self._reminder()
+                if reminder:
+                    yield Static(reminder, id="demo-reminder", markup=False)
         yield Footer(compact=True)
+
+    def _reminder(self) -> str:
+        """In a corrective round of an `explained` session: what the last round asked for."""
+        session = self.app.session
+        index = session_status(session).round - 1
+        if session.condition != "explained" or not 0 <= index < len(session.rounds):
+            return ""
+        explanation = session.rounds[index].explanation
+        return reminder_text(index, explanation.recommendations) if explanation else ""
 
     def _goal_text(self) -> str:
         slip = self.app.session.world.slip
@@ -90,8 +103,10 @@ class DemonstrationScreen(Screen[None]):
         status = session_status(self.app.session)
         given, needed = status.demonstrations_given, status.demonstrations_needed
         kind = "Demonstration" if status.round == 0 else "Corrective demonstration"
+        # While a finished board is on screen the heading still names that game.
+        number, done = (given, " (finished)") if self.game_over else (given + 1, "")
         self.query_one("#demo-heading", Static).update(
-            f"Round {status.round} · {kind} {min(given + 1, needed)} of {needed}"
+            f"Round {status.round} · {kind} {min(number, needed)} of {needed}{done}"
         )
         self.query_one("#demo-last", Static).update(f"Last game: {self.last_outcome}")
 

@@ -25,7 +25,7 @@ class RatingScreen(ModalScreen[int | None]):
     """Press 1-7; Escape closes without rating (nothing changes)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("1", "rate(1)", "Rate 1-7", key_display="1-7"),
+        Binding("1", "rate(1)", "Rate", key_display="1-7"),
         *(Binding(str(n), f"rate({n})", f"Rate {n}", show=False) for n in range(2, 8)),
         Binding("escape", "dismiss(None)", "Back", key_display="esc"),
     ]

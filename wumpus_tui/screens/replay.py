@@ -31,9 +31,16 @@ class ReplayScreen(Screen[None]):
 
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("space,p", "pause", "Play/Pause"),
-        Binding("plus,equals_sign,right_square_bracket", "faster", "Faster", key_display="+"),
-        Binding("minus,left_square_bracket", "slower", "Slower", key_display="-"),
-        Binding("n", "next_episode", "Next"),
+        # One footer entry for both speed keys, so the footer fits 80 columns.
+        Binding(
+            "plus,equals_sign,right_square_bracket",
+            "faster",
+            "Speed",
+            key_display="+/-",
+            tooltip="Faster",
+        ),
+        Binding("minus,left_square_bracket", "slower", "Slower", show=False),
+        Binding("n", "next_episode", "Next game"),
         Binding("escape,b", "back", "Back", key_display="esc"),
     ]
 

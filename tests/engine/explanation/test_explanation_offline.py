@@ -181,6 +181,19 @@ def test_right_but_too_weak_directions_still_ask_to_keep_away() -> None:
     assert explanation.checks == ()
 
 
+@pytest.mark.parametrize("slip", [0.0, 0.1, 0.2])
+def test_hole_advice_speaks_of_slips_only_on_slippery_ice(slip: float) -> None:
+    """On ice that does not slip, the reason for keeping clear of holes must not be a slip."""
+    context = replace(make_context(ALL_RIGHT), world=world(slip))  # holes in 20% of games
+    hole = next(
+        rec
+        for rec in OfflineExplainer().explain(context).recommendations
+        if rec.feature == "distance_to_hole"
+    )
+    assert hole.change == "farther" and "Stay" in hole.advice
+    assert ("slip" in hole.advice) == (slip > 0), hole.advice
+
+
 def test_offline_is_the_default_and_deterministic() -> None:
     explainer = make_explainer()
     assert explainer.backend == "offline"
