@@ -106,7 +106,8 @@ class ResultsScreen(Screen[None]):
                     yield ShapChart(record.shap, id="shap")
                     yield Static(
                         "rises / falls: how the reward changes as the value grows "
-                        "(for a distance, falls = drawn toward it)",
+                        "(for a distance, falls = drawn toward it); mixed: no clear "
+                        "direction; weak: hardly counts",
                         classes="chart-note",
                     )
                 yield Static("Rounds so far", classes="section")

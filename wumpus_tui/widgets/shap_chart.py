@@ -1,7 +1,7 @@
 """`ShapChart`: the round's Shapley summary as a bar chart of importance with the direction.
 
 Why a text chart: users reach the app over SSH; bars of block characters need no graphics and
-read in monochrome, and the words (rises / falls / no effect) say what the bar cannot.
+read in monochrome, and the words (rises / falls / mixed / weak) say what the bar cannot.
 """
 
 from __future__ import annotations
@@ -23,8 +23,21 @@ FEATURE_LABELS = {
 }
 """Short names for narrow terminals; the explanation uses the full descriptions."""
 
-EFFECT_WORDS = {"rises": "↑ rises", "falls": "↓ falls", "negligible": "· little"}
-"""How the reward changes as the feature grows, in a word (with an arrow that repeats it)."""
+EFFECT_WORDS = {"rises": "↑ rises", "falls": "↓ falls", "negligible": "· mixed"}
+"""How the reward changes as the feature grows, in a word (with an arrow that repeats it).
+`negligible` reads "mixed" (no clear direction) unless the feature barely counts at all."""
+
+WEAK_WORD = "· weak"
+"""A negligible feature under DESIGN §7's 5% share: too small to have a direction."""
+WEAK_SHARE = 0.05
+
+
+def effect_word(item: FeatureSummary, share: float) -> str:
+    """The effect column: a direction, or why there is none (mixed signs, or too weak)."""
+    if item.effect == "negligible" and share < WEAK_SHARE:
+        return WEAK_WORD
+    return EFFECT_WORDS.get(item.effect, item.effect)
+
 
 BAR_WIDTH = 8
 
@@ -51,7 +64,7 @@ def shap_table(summary: Sequence[FeatureSummary]) -> Table:
         table.add_row(
             FEATURE_LABELS.get(item.name, item.name),
             Text(f"{bar(item.mean_abs / biggest)} {share:4.0%}", style=style),
-            Text(EFFECT_WORDS.get(item.effect, item.effect), style=style),
+            Text(effect_word(item, share), style=style),
         )
     return table
 
