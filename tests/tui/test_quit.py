@@ -48,8 +48,11 @@ async def test_ctrl_q_keeps_typed_interview_answers(sessions_dir: Path) -> None:
         await pilot.press("enter")  # resume: back at the questions, answers filled in
         assert isinstance(again.screen, InterviewScreen)
         assert again.screen.query_one("#answer-understood").value == "yes"
+        await pilot.press(*", mostly")  # typing adds to the saved answer, never replaces it
         await pilot.press("ctrl+s")
-    assert on_disk(sessions_dir).interview.completed_at is not None
+    finished = on_disk(sessions_dir).interview
+    assert finished.completed_at is not None
+    assert finished.answers == {"understood": "yes, mostly", "helpful": "a bit"}
 
 
 async def test_sighup_keeps_typed_interview_answers(sessions_dir: Path) -> None:

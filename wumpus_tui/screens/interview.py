@@ -22,6 +22,8 @@ class InterviewScreen(Screen[None]):
 
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("ctrl+s", "save_answers", "Save answers"),
+        # q types a letter here, so the footer shows the other way out (the App's quit).
+        Binding("ctrl+q", "app.quit", "Save & quit", key_display="^q", priority=True),
         Binding("tab", "app.focus_next", "Next question", show=False),
     ]
 
@@ -36,7 +38,14 @@ class InterviewScreen(Screen[None]):
             )
             for number, (key, question) in enumerate(INTERVIEW_QUESTIONS, start=1):
                 yield Static(f"{number}. {question}", classes="question")
-                yield Input(id=f"answer-{key}", compact=True, placeholder="your answer")
+                # Not selected on focus: typing after a resume must add to an answer, not
+                # silently replace it.
+                yield Input(
+                    id=f"answer-{key}",
+                    compact=True,
+                    placeholder="your answer",
+                    select_on_focus=False,
+                )
         yield Footer(compact=True)
 
     def on_mount(self) -> None:

@@ -1,0 +1,29 @@
+"""The closing questions: every answer field shows what is typed into it, at 80x24 too."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from textual.geometry import Region
+from textual.widgets import Input
+
+from tests.tui.conftest import build_app, saved_session
+from wumpus_tui.screens.interview import InterviewScreen
+
+
+async def test_typed_answers_are_drawn(sessions_dir: Path) -> None:
+    saved_session(sessions_dir, rounds=1)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter", "f", "6")
+        assert isinstance(app.screen, InterviewScreen)
+        await pilot.press(*"yes")
+        await pilot.pause()
+        fields = list(app.screen.query(Input))
+        assert len(fields) == 6
+        # A one-row field under a bottom border has no room left for its text.
+        assert all(field.content_region.height >= 1 for field in fields)
+        first = fields[0]
+        assert first.value == "yes"
+        lines = first.render_lines(Region(0, 0, first.size.width, first.size.height))
+        assert "yes" in "".join(strip.text for strip in lines)
