@@ -104,6 +104,7 @@ class SessionStore:
         self._origins: dict[str, Path] = {}
         self._trusted: set[Path] = set()
         self._save_lock = threading.Lock()
+        self._listed: dict[str, tuple[float, SessionEntry]] = {}
 
     # -- paths -------------------------------------------------------------------------------
 
@@ -302,9 +303,12 @@ class SessionStore:
         """Every `*.json` of the folder, newest first; bad files give an error entry.
 
         Hidden files (the temporary `.<id>.json.tmp`) and lock files are skipped, and one bad
-        file never stops the listing.
+        file never stops the listing. A file unchanged since this store last listed it (same
+        modification time) is not decoded again: the home screen lists the folder every time
+        the user comes back to it, and a study's folder holds hundreds of sessions.
         """
         entries: list[SessionEntry] = []
+        listed: dict[str, tuple[float, SessionEntry]] = {}
         for name in self.storage.list_names(self.folder):
             if name.startswith(".") or not name.endswith(".json"):
                 continue
@@ -313,24 +317,30 @@ class SessionStore:
                 modified = self.storage.mtime(path)
             except OSError:
                 modified = 0.0
-            try:
-                session = decode_session(self.storage.read_bytes(path), path)
-            except SessionError as error:
-                reason = f"{error.field}: {error.problem}" if error.field else error.problem
-                entries.append(SessionEntry(path, name, error=reason, modified=modified))
-                continue
-            except OSError as error:
-                reason = f"the file cannot be read ({error.strerror or error})"
-                entries.append(SessionEntry(path, name, error=reason, modified=modified))
-                continue
-            entries.append(
-                SessionEntry(
-                    path,
-                    session.name,
-                    id=session.id,
-                    status=session_status(session),
-                    modified=modified,
-                )
-            )
+            cached = self._listed.get(name)
+            if cached is not None and modified and cached[0] == modified:
+                entry, keep = cached[1], True
+            else:
+                entry, keep = self._entry(path, name, modified)
+            if keep:
+                listed[name] = (modified, entry)
+            entries.append(entry)
+        self._listed = listed
         entries.sort(key=lambda entry: (-entry.modified, entry.path.name))
         return entries
+
+    def _entry(self, path: Path, name: str, modified: float) -> tuple[SessionEntry, bool]:
+        """The listing entry of one file, and whether it may be reused while the file's
+        modification time stays the same (not when reading failed: a permission can be
+        fixed without touching the file)."""
+        try:
+            session = decode_session(self.storage.read_bytes(path), path)
+        except SessionError as error:
+            reason = f"{error.field}: {error.problem}" if error.field else error.problem
+            return SessionEntry(path, name, error=reason, modified=modified), True
+        except OSError as error:
+            reason = f"the file cannot be read ({error.strerror or error})"
+            return SessionEntry(path, name, error=reason, modified=modified), False
+        status = session_status(session)
+        entry = SessionEntry(path, session.name, id=session.id, status=status, modified=modified)
+        return entry, True

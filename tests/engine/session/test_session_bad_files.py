@@ -10,6 +10,7 @@ import pytest
 from conftest import make_session
 
 from engine.session import SessionError, SessionSaveError, SessionStore
+from engine.session.storage import Storage
 
 
 def _good_bytes() -> bytes:
@@ -129,3 +130,50 @@ def test_listing_skips_hidden_tmp_and_lock_files(store: SessionStore) -> None:
     names = [entry.path.name for entry in store.list()]
     assert len(names) == 1 and names[0].startswith("carol-") and names[0].endswith(".json")
     assert SessionStore(store.folder / "missing").list() == []
+
+
+class _CountingStorage(Storage):
+    """Counts file reads, and fails them on demand (EACCES)."""
+
+    def __init__(self) -> None:
+        self.reads: list[str] = []
+        self.denied: set[str] = set()
+
+    def read_bytes(self, path: Path) -> bytes:
+        self.reads.append(path.name)
+        if path.name in self.denied:
+            raise PermissionError(13, "Permission denied", str(path))
+        return super().read_bytes(path)
+
+
+def test_listing_decodes_only_files_changed_since_the_last_listing(tmp_path: Path) -> None:
+    storage = _CountingStorage()
+    store = SessionStore(tmp_path, storage=storage)
+    for n in range(3):
+        store.save(make_session(15, session_id=f"s{n}-000001"))
+    (tmp_path / "bad.json").write_bytes(b"[1]")
+    first = store.list()
+    assert sorted(storage.reads) == [
+        "bad.json",
+        "s0-000001.json",
+        "s1-000001.json",
+        "s2-000001.json",
+    ]
+    storage.reads.clear()
+    assert store.list() == first and storage.reads == []  # nothing changed: nothing decoded
+
+    changed = make_session(20, session_id="s1-000001")
+    store.save(changed)
+    os.utime(tmp_path / "s1-000001.json", ns=(1, 2_000_000_000_000_000_000))  # surely newer
+    again = {entry.path.name: entry for entry in store.list()}
+    assert storage.reads == ["s1-000001.json"]
+    assert again["s1-000001.json"].status.demonstrations_given == 20
+    assert not again["bad.json"].ok
+
+    storage.reads.clear()
+    storage.denied.add("s0-000001.json")
+    os.utime(tmp_path / "s0-000001.json", ns=(1, 2_000_000_000_000_000_001))
+    denied = {entry.path.name: entry for entry in store.list()}
+    assert "Permission denied" in denied["s0-000001.json"].error
+    storage.denied.clear()  # fixed without touching the file: read again, not cached as bad
+    assert {e.path.name: e.ok for e in store.list()}["s0-000001.json"]
