@@ -386,4 +386,5 @@ def run_app(sessions_dir: Path | None, session: str | None, explainer_settings: 
         reference = SessionStore(sessions_dir).resolve(session)
     app = make_app(sessions_dir, explainer_settings, session=reference, handle_signals=True)
     result = app.run()
-    return int(result or 0)
+    # A crash (an exception the app could not handle) sets return_code 1 and returns None.
+    return app.return_code or int(result or 0)

@@ -28,6 +28,13 @@ def entry_prompt(entry: SessionEntry) -> str:
     return f"{entry.name} — {entry.status.describe()}"
 
 
+def option_id(entry: SessionEntry) -> str:
+    """The list option's id: `s:<session id>`, or `bad:<file name>` for an unreadable file
+    (which has no session id; option ids must be unique however many such files there are).
+    """
+    return f"s:{entry.id}" if entry.ok and entry.id else f"bad:{entry.path.name}"
+
+
 class HomeScreen(Screen[None]):
     """The first screen: n for a new session, Enter on a session to resume it."""
 
@@ -65,7 +72,7 @@ class HomeScreen(Screen[None]):
         entries = app.store.list() if app.store.folder.is_dir() else []
         if entries:
             sessions.add_options(
-                Option(entry_prompt(e), id=f"s:{e.id}", disabled=not e.ok) for e in entries
+                Option(entry_prompt(e), id=option_id(e), disabled=not e.ok) for e in entries
             )
         else:
             sessions.add_option(Option("No sessions yet — press n to start one", disabled=True))
@@ -79,7 +86,8 @@ class HomeScreen(Screen[None]):
             )
         else:
             examples.add_option(Option("No examples in this installation", disabled=True))
-        sessions.highlighted = 0 if entries and entries[0].ok else None
+        readable = [i for i, entry in enumerate(entries) if entry.ok]
+        sessions.highlighted = readable[0] if readable else None  # Enter resumes the newest
         examples.highlighted = 0 if example_entries else None
 
     def example_entries(self) -> list[SessionEntry]:
