@@ -25,6 +25,10 @@ class InterviewScreen(Screen[None]):
         # q types a letter here, so the footer shows the other way out (the App's quit).
         Binding("ctrl+q", "app.quit", "Save & quit", key_display="^q", priority=True),
         Binding("tab", "app.focus_next", "Next question", show=False),
+        # A priority binding runs while the App handles the Enter key, before it routes the
+        # keys typed after it; the Input's own submit runs later, when those keys have
+        # already gone to the old field (fast typing, a laggy SSH link).
+        Binding("enter", "next_question", "Next question", show=False, priority=True),
     ]
 
     def compose(self) -> ComposeResult:
@@ -76,14 +80,15 @@ class InterviewScreen(Screen[None]):
         if answers or session.interview is not None:
             session.interview = Interview(answers=answers, completed_at=None)
 
-    def on_input_submitted(self, event: Input.Submitted) -> None:
-        """Next question, or save after the last one."""
-        event.stop()
+    def action_next_question(self) -> None:
+        """Next question at once (focus moves before the next key is routed), or save after
+        the last one."""
         keys = [key for key, _ in INTERVIEW_QUESTIONS]
-        current = (event.input.id or "").removeprefix("answer-")
+        focused = self.focused
+        current = (focused.id or "").removeprefix("answer-") if focused is not None else ""
         index = keys.index(current) if current in keys else len(keys) - 1
         if index + 1 < len(keys):
-            self.query_one(f"#answer-{keys[index + 1]}", Input).focus()
+            self.set_focus(self.query_one(f"#answer-{keys[index + 1]}", Input))
         else:
             self.action_save_answers()
 
