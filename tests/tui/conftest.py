@@ -81,6 +81,16 @@ async def play_one(pilot: object, app: WumpusApp) -> None:
     raise AssertionError("no demonstration finished after 20 tries")
 
 
+async def play_round(pilot: object, app: WumpusApp, games: int) -> None:
+    """Play a round's `games` games, see the last board stay on screen, then Space: train."""
+    for _ in range(games):
+        await play_one(pilot, app)
+    screen = app.screen
+    assert getattr(screen, "round_complete", False), "the last game's board was not kept"
+    assert "Press Space to teach the agent" in str(screen.query_one("#demo-last").render())
+    await pilot.press("space")
+
+
 async def wait_until(pilot: object, condition: object, timeout: float = 10.0) -> None:
     """Let the app run until `condition()` holds (workers and messages included)."""
     import asyncio

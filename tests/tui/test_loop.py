@@ -7,7 +7,7 @@ import threading
 from pathlib import Path
 
 from engine.session import SessionStore, session_status
-from tests.tui.conftest import build_app, play_one, saved_session, wait_until
+from tests.tui.conftest import build_app, play_one, play_round, saved_session, wait_until
 from tests.tui.fakes import fake_round_runner
 from wumpus_tui.screens.confirm import ConfirmScreen
 from wumpus_tui.screens.demonstration import DemonstrationScreen
@@ -31,8 +31,7 @@ async def test_whole_loop_by_keys(sessions_dir: Path) -> None:
         await pilot.press("n")  # the new-session form
         await pilot.press("enter")  # accept the defaults
         assert isinstance(app.screen, DemonstrationScreen)
-        for _ in range(15):
-            await play_one(pilot, app)
+        await play_round(pilot, app, 15)
         await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen))
         assert len(only_session(sessions_dir).demonstrations) == 15
         await pilot.press("w")  # watch the learned policy
@@ -44,8 +43,7 @@ async def test_whole_loop_by_keys(sessions_dir: Path) -> None:
         await pilot.press("5")
         assert isinstance(app.screen, DemonstrationScreen)
         assert "of 5" in str(app.screen.query_one("#demo-heading").render())
-        for _ in range(5):
-            await play_one(pilot, app)
+        await play_round(pilot, app, 5)
         await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen))
         assert app.screen.round_index == 1
         await pilot.press("f", "6")  # finish, rated 6

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from engine.session import SessionStore
-from tests.tui.conftest import build_app, play_one, wait_until
+from tests.tui.conftest import build_app, play_round, wait_until
 from wumpus_tui.messages import RoundProgressed
 from wumpus_tui.pipeline import default_round_runner
 from wumpus_tui.screens.demonstration import DemonstrationScreen
@@ -23,15 +23,13 @@ async def test_round_with_the_real_pipeline(sessions_dir: Path) -> None:
     app = build_app(sessions_dir, round_runner=default_round_runner)
     async with app.run_test(size=(80, 24), message_hook=hook) as pilot:
         await pilot.press("n", "enter")
-        for _ in range(15):
-            await play_one(pilot, app)
+        await play_round(pilot, app, 15)
         await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen), timeout=120)
         author = str(app.screen.query_one("#author").render())
         assert "offline" in author
         await pilot.press("c", "4")
         assert isinstance(app.screen, DemonstrationScreen)
-        for _ in range(5):
-            await play_one(pilot, app)
+        await play_round(pilot, app, 5)
         await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen), timeout=120)
         assert app.screen.round_index == 1
     assert {"train", "evaluate", "attribute", "explain"} <= set(stages)

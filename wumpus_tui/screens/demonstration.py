@@ -30,6 +30,7 @@ class DemonstrationScreen(Screen[None]):
 
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("space,enter", "next_game", "Next game"),
+        Binding("space,enter", "train", "Teach the agent"),
         Binding("r", "restart", "Restart game"),
     ]
 
@@ -38,12 +39,16 @@ class DemonstrationScreen(Screen[None]):
         self.attempt = 0
         self.last_outcome = "—"
         self.game_over = False
+        self.round_complete = False
         self.episode = self._new_episode()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        """Offer "Next game" only while a finished game is on screen, "Restart" only during one."""
+        """Offer "Next game" while a finished game is on screen ("Teach the agent" after the
+        round's last), "Restart" only during a game."""
         if action == "next_game":
-            return self.game_over
+            return self.game_over and not self.round_complete
+        if action == "train":
+            return self.round_complete
         if action == "restart":
             return not self.game_over
         return True
@@ -115,7 +120,7 @@ class DemonstrationScreen(Screen[None]):
         message.stop()
         if self.game_over:
             self.query_one("#demo-last", Static).update(
-                f"Last game: {self.last_outcome}\n[b]Press Space for the next game.[/b]"
+                f"Last game: {self.last_outcome}\n[b]{self._next()}[/b]"
             )
             return
         ended = self.episode.move(message.action)
@@ -136,20 +141,30 @@ class DemonstrationScreen(Screen[None]):
             f"step{'s' if demo.length != 1 else ''} (score {demo.return_:+.0f}). Saved."
         )
         after = session_status(session)
-        if after.phase not in ("demonstrating", "correcting"):
-            app.show_phase()
-            return
+        # The last game of the round stays on screen too: training starts on Space.
+        self.round_complete = after.phase not in ("demonstrating", "correcting")
         self.game_over = True
         grid.state = self.episode.state
         self._show_counts()
         self.query_one("#demo-last", Static).update(
-            f"Last game: {self.last_outcome}\nPress Space for the next game."
+            f"Last game: {self.last_outcome}\n{self._next()}"
         )
         self.refresh_bindings()
 
+    def _next(self) -> str:
+        """What Space does now, in words."""
+        if self.round_complete:
+            return "That was the last game of this round. Press Space to teach the agent."
+        return "Press Space for the next game."
+
+    def action_train(self) -> None:
+        """After the round's last game: on to training (the game is already saved)."""
+        if self.round_complete:
+            self.app.show_phase()
+
     def action_next_game(self) -> None:
         """Leave the finished board and start the next game."""
-        if not self.game_over:
+        if not self.game_over or self.round_complete:
             return
         self.game_over = False
         self.attempt = 0
