@@ -31,6 +31,9 @@ class SessionStatus:
     """Demonstrations this round needs before training."""
     rating: int | None = None
     """The round's rating, once given."""
+    interview_done: bool = True
+    """When finished: whether the closing questions were answered and saved (a quit can
+    leave them half answered; the session then resumes at the questions)."""
 
     def describe(self) -> str:
         """One line for listings and resume prompts, e.g. 'Demonstration 8 of 15'."""
@@ -48,7 +51,8 @@ class SessionStatus:
                 return f"Round {r} reviewed — waiting for your rating"
             return f"Round {r} rated {self.rating} of 7 — choose: correct or finish"
         rounds = r + 1
-        return f"Finished after {rounds} round{'s' if rounds != 1 else ''}"
+        text = f"Finished after {rounds} round{'s' if rounds != 1 else ''}"
+        return text if self.interview_done else f"{text} — closing questions not done yet"
 
 
 def round_complete(session: Session, record: RoundRecord) -> bool:
@@ -72,8 +76,14 @@ def session_status(session: Session) -> SessionStatus:
         finished_at = max(len(rounds) - 1, 0)
     if finished_at is not None:
         record = rounds[finished_at] if finished_at < len(rounds) else None
+        interview = session.interview
         return SessionStatus(
-            "finished", finished_at, 0, 0, rating=record.rating if record else None
+            "finished",
+            finished_at,
+            0,
+            0,
+            rating=record.rating if record else None,
+            interview_done=interview is not None and interview.completed_at is not None,
         )
 
     current = 0

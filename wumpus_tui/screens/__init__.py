@@ -23,8 +23,7 @@ def for_status(session: Session, status: SessionStatus) -> Screen:
         from wumpus_tui.screens.training import TrainingScreen
 
         return TrainingScreen(status.round)
-    interview = session.interview
-    if status.phase == "finished" and (interview is None or interview.completed_at is None):
+    if status.phase == "finished" and not status.interview_done:
         from wumpus_tui.screens.interview import InterviewScreen
 
         return InterviewScreen()
