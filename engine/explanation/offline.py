@@ -6,6 +6,7 @@ contradict the computed directions (DESIGN §7) and only ever advise playing wel
 
 from __future__ import annotations
 
+from engine.attribution.summary import MIN_IMPORTANCE_SHARE
 from engine.attribution.types import Effect, FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.base import ShouldStop, raise_if_stopped
@@ -88,6 +89,14 @@ def _share(item: FeatureSummary, total: float) -> str:
     return f"{item.mean_abs / total:.0%}" if total > 0 else "0%"
 
 
+def is_mixed(item: FeatureSummary, total: float) -> bool:
+    """Negligible for want of a clear direction, not of weight: the reward depends on the
+    feature a good deal, rising in some states and falling in others (DESIGN §7)."""
+    return (
+        item.effect == "negligible" and total > 0 and item.mean_abs / total >= MIN_IMPORTANCE_SHARE
+    )
+
+
 def _rho(item: FeatureSummary) -> str:
     """rho for the text."""
     return "undefined" if item.direction is None else f"{item.direction:+.2f}"
@@ -98,7 +107,13 @@ def _reading(item: FeatureSummary, intent: Effect | None, total: float) -> str:
     numbers = f"(rho {_rho(item)}, {_share(item, total)} of the importance)"
     head = f"- **{_title(item.name)}** {numbers}: "
     if item.effect == "negligible":
-        text = "the agent hardly pays attention to this."
+        if is_mixed(item, total):
+            text = (
+                "the agent's reward depends on this, but in no clear direction yet: it "
+                "rises in some places and falls in others."
+            )
+        else:
+            text = "the agent hardly pays attention to this."
         if item.name in _WANTED:
             text += f" That is a gap: {_WANTED[item.name]}."
         return head + text
@@ -173,6 +188,7 @@ def offline_recommendations(
     Only features with an intent get one, always toward the intent, so the advice is never
     harmful (never `closer` to a hole or the monster). `slip` picks the advice's wording.
     """
+    total = sum(item.mean_abs for item in summary)
     wrong: list[FeatureSummary] = []
     ignored: list[FeatureSummary] = []
     for item in summary:
@@ -192,7 +208,13 @@ def offline_recommendations(
             thing = OBJECT_OF.get(item.name, item.name.replace("_", " "))
             advice = f"Stay {change} to {thing} in your games."
         if item.effect == "negligible":
-            advice = f"The agent does not pay attention to this yet. {advice}"
+            thing = OBJECT_OF.get(item.name, item.name.replace("_", " "))
+            why = (
+                f"its reward changes with {thing}, but in no clear direction yet"
+                if is_mixed(item, total)
+                else f"it hardly takes {thing} into account yet"
+            )
+            advice = f"{advice} (The agent needs this: {why}.)"
         out.append(Recommendation(feature=item.name, change=change, advice=advice))
     asked = {rec.feature for rec in out}
     names = {item.name for item in summary}

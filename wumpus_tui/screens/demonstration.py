@@ -22,7 +22,8 @@ from wumpus_tui.episode import YOUR_OUTCOME_WORDS, LiveEpisode, episode_seed
 from wumpus_tui.reminders import reminder_text
 from wumpus_tui.widgets.world_grid import WorldGrid
 
-LEGEND = "A you   M monster   H hole   G goal\n+ the monster's path   S start"
+LEGEND = "A you  M monster  H hole  G goal  S start\n+ monster's path  · ice  X caught"
+"""The grid's letters (two lines of at most 44 columns: the panel's width at 80x24)."""
 
 
 class DemonstrationScreen(Screen[None]):
@@ -87,7 +88,10 @@ class DemonstrationScreen(Screen[None]):
 
     def _goal_text(self) -> str:
         slip = self.app.session.world.slip
-        text = "Guide A to G without falling into a hole or meeting the monster."
+        text = (
+            "Guide A to G without falling into a hole or meeting the monster. "
+            "To wait a turn, walk into the edge of the map."
+        )
         if slip > 0:
             text += f"\nThe ice is slippery: about {slip:.0%} of moves go a random way."
         return text

@@ -23,7 +23,8 @@ from wumpus_tui.widgets.world_grid import WorldGrid
 
 SPEEDS = (1.0, 2.0, 4.0, 8.0, 16.0)
 """Steps per second the speed keys cycle through."""
-LEGEND = "A agent   M monster   H hole   G goal"
+LEGEND = "A agent  M monster  H hole  G goal  S start\n+ monster's path  · ice  X caught"
+"""The grid's letters (two lines of at most 44 columns: the panel's width at 80x24)."""
 
 
 class ReplayScreen(Screen[None]):

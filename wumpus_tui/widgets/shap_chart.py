@@ -12,6 +12,7 @@ from rich.table import Table
 from rich.text import Text
 from textual.widgets import Static
 
+from engine.attribution.summary import MIN_IMPORTANCE_SHARE
 from engine.attribution.types import FeatureSummary
 
 FEATURE_LABELS = {
@@ -28,13 +29,12 @@ EFFECT_WORDS = {"rises": "↑ rises", "falls": "↓ falls", "negligible": "· mi
 `negligible` reads "mixed" (no clear direction) unless the feature barely counts at all."""
 
 WEAK_WORD = "· weak"
-"""A negligible feature under DESIGN §7's 5% share: too small to have a direction."""
-WEAK_SHARE = 0.05
+"""A negligible feature under DESIGN §7's share of the importance: too small to matter."""
 
 
 def effect_word(item: FeatureSummary, share: float) -> str:
     """The effect column: a direction, or why there is none (mixed signs, or too weak)."""
-    if item.effect == "negligible" and share < WEAK_SHARE:
+    if item.effect == "negligible" and share < MIN_IMPORTANCE_SHARE:
         return WEAK_WORD
     return EFFECT_WORDS.get(item.effect, item.effect)
 

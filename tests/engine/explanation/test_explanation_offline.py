@@ -91,7 +91,10 @@ def test_offline_never_contradicts_the_numbers(context: ExplanationContext) -> N
     for name, item in summary.items():
         line = _line_of(explanation.markdown, name).split(" That is")[0]  # the reading alone
         if item.effect == "negligible":
-            assert "hardly pays attention" in line
+            total = sum(other.mean_abs for other in context.summary)
+            share = item.mean_abs / total if total else 0.0
+            wanted = "in no clear direction" if share >= 0.05 else "hardly pays attention"
+            assert wanted in line
         elif name.startswith("distance"):
             assert ("drawn toward" in line) == (item.effect == "falls")
             assert ("pushed away" in line) == (item.effect == "rises")
