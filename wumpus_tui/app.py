@@ -300,6 +300,8 @@ class WumpusApp(RoundWork, App[int]):
         self.theme = DEFAULT_THEME if self.theme == HIGH_CONTRAST_THEME else HIGH_CONTRAST_THEME
         self.ui_settings.theme = self.theme
         self.ui_settings.save(self.settings_path)
+        state = "on" if self.theme == HIGH_CONTRAST_THEME else "off"
+        self.notify(f"High contrast {state} (F2 switches it back).", timeout=3)
 
 
 @dataclass(frozen=True)
