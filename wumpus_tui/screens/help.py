@@ -28,7 +28,30 @@ KEY_NAMES = {
     "equals_sign": "=",
     "tab": "Tab",
     "shift+tab": "Shift+Tab",
+    "home": "Home",
+    "end": "End",
+    "pageup": "PgUp",
+    "pagedown": "PgDn",
+    "left_square_bracket": "[",
+    "right_square_bracket": "]",
 }
+
+HIDDEN_ACTIONS = frozenset(
+    {"scroll_left", "scroll_right", "page_left", "page_right", "copy_text", "scroll_home_x"}
+)
+"""Widget actions that only matter with wide content or a mouse: listing them buries the
+keys people came for (sideways scrolling, copying a selection)."""
+
+WIDGET_WORDS = {
+    "Focus Next": "Next panel",
+    "Focus Previous": "Previous panel",
+    "Scroll Up": "Scroll up",
+    "Scroll Down": "Scroll down",
+    "Scroll Home": "To the top",
+    "Scroll End": "To the end",
+    "Select": "Open",
+}
+"""Textual's own binding descriptions, in the words of the rest of the app."""
 
 
 def key_name(key: str) -> str:
@@ -50,14 +73,25 @@ def keys_of(screen: Screen) -> list[tuple[str, str]]:
     shown: dict[tuple[int, str], bool] = {}
     for key, active in screen.active_bindings.items():
         binding = active.binding
-        if key.startswith("super+"):
-            continue  # a GUI key no terminal sends
+        hidden = binding.action.rsplit(".", 1)[-1] in HIDDEN_ACTIONS
+        if key.startswith(("super+", "ctrl+page")) or hidden:
+            continue  # a GUI key no terminal sends, or a key nobody here needs
         description = binding.tooltip or binding.description or binding.action.replace("_", " ")
+        description = WIDGET_WORDS.get(description, description)
         group = (id(active.node), binding.action)
         entry = groups.setdefault(group, ([], description))
         entry[0].append(key_name(key))
         shown[group] = shown.get(group, False) or binding.show
-    order = sorted(groups, key=lambda group: not shown[group])  # stable: footer keys first
+
+    def family(group: tuple[int, str]) -> tuple[int, str]:
+        """Bindings of one action with different arguments, e.g. the four moves."""
+        return group[0], group[1].split("(")[0]
+
+    family_shown: dict[tuple[int, str], bool] = {}
+    for group, is_shown in shown.items():
+        family_shown[family(group)] = family_shown.get(family(group), False) or is_shown
+    # Footer keys first, and a family (left, down, right, up) stays together.
+    order = sorted(groups, key=lambda group: not family_shown[family(group)])
     return [(" / ".join(groups[g][0]), groups[g][1]) for g in order]
 
 
@@ -79,14 +113,18 @@ class HelpScreen(ModalScreen[None]):
         table.add_column("action")
         for keys, description in keys_of(self.below):
             table.add_row(keys, description)
-        table.add_row("Move keys", "arrows, W A S D or h j k l (left, down, up, right)")
+        actions = [active.binding.action for active in self.below.active_bindings.values()]
+        playing = any(action.startswith("move(") for action in actions)
+        if playing and not {"next_game", "train"} & set(actions):  # hidden until a game ends
+            table.add_row("Space / Enter", "Next game (once a game has ended)")
         with Vertical(classes="dialog help-dialog"):
             yield Static("Keys", classes="dialog-title")
             with VerticalScroll():
                 yield Static(table)
+                wait = " To wait a turn, walk into the edge of the map." if playing else ""
                 yield Static(
                     "Everything is done with the keyboard. Your work is saved after "
-                    "every demonstration and every training stage.",
+                    f"every demonstration and every training stage.{wait}",
                     classes="help-note",
                 )
         yield Footer(compact=True)

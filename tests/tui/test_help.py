@@ -1,0 +1,38 @@
+"""Help lists the keys people need, in their words: no sideways scrolling, moves together."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tests.tui.conftest import build_app, play_one, saved_session
+from wumpus_tui.screens.help import HelpScreen, keys_of
+
+
+async def test_game_help_keeps_the_moves_together_and_drops_widget_internals(
+    sessions_dir: Path,
+) -> None:
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "enter")
+        rows = keys_of(app.screen)
+        words = [description for _, description in rows]
+        assert words[:5] == ["Move left", "Move down", "Move right", "Move up", "Restart game"]
+        await pilot.press("question_mark")
+        assert isinstance(app.screen, HelpScreen)
+        text = " ".join(str(s.render()) for s in app.screen.query("Static"))
+        assert "walk into the edge of the map" in text
+        await pilot.press("escape")
+        await play_one(pilot, app)  # a finished board: Space is now a footer key
+        assert ("Space / Enter", "Next game") in keys_of(app.screen)
+
+
+async def test_results_help_has_no_sideways_or_copy_keys(sessions_dir: Path) -> None:
+    saved_session(sessions_dir, rounds=1)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        rows = dict((description, keys) for keys, description in keys_of(app.screen))
+        assert rows["Watch agent"] == "w" and rows["Next panel"] == "Tab"
+        assert rows["Page Down"] == "PgDn"
+        for noise in ("Scroll Left", "Scroll Right", "Page Left", "Copy selected text"):
+            assert noise not in rows
