@@ -376,8 +376,15 @@ class RoundWork:
             return
 
         def answered(cancel: bool | None) -> None:
-            if cancel:
-                self.cancel_round()
+            if not cancel:
+                return
+            if not self.round_running:  # it finished while the question was open
+                self.notify("Training had already finished: nothing was cancelled.")
+                return
+            self.cancel_round()
+            stopping = getattr(self.screen, "show_stopping", None)
+            if stopping is not None:
+                stopping()
 
         self.push_screen(
             ConfirmScreen(

@@ -112,8 +112,11 @@ async def test_ctrl_c_during_training_keeps_every_demonstration(sessions_dir: Pa
         await wait_until(pilot, lambda: not app.round_running)
         assert isinstance(app.screen, TrainingScreen)
         assert "cancelled" in str(app.screen.query_one("#training-status").render())
+        assert "training stopped" in str(app.screen.query_one("#training-heading").render())
+        screen = app.screen
+        await pilot.press("enter")  # train again (held until the gate opens)
+        assert "is learning" in str(screen.query_one("#training-heading").render())
         gate.set()
-        await pilot.press("enter")  # train again
         await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen))
     session = only_session(sessions_dir)
     assert len(session.demonstrations) == 15

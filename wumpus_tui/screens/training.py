@@ -64,7 +64,7 @@ class TrainingScreen(Screen[None]):
     def compose(self) -> ComposeResult:
         """Heading, stage list, bar, loss line and sparkline, status line."""
         with Vertical(id="training"):
-            yield Static(f"Round {self.round_index}: the agent is learning", classes="heading")
+            yield Static(self._heading(), id="training-heading", classes="heading")
             yield Static(id="stages")
             yield ProgressBar(total=1.0, show_eta=False, id="bar")
             yield Static("Loss: —", id="loss")
@@ -76,6 +76,19 @@ class TrainingScreen(Screen[None]):
                     classes="warning-line",
                 )
         yield Footer(compact=True)
+
+    def _heading(self) -> str:
+        """What the screen is about: learning, or stopped."""
+        if self.stopped:
+            return f"Round {self.round_index}: training stopped"
+        return f"Round {self.round_index}: the agent is learning"
+
+    def show_stopping(self) -> None:
+        """Cancel was asked for: the worker stops at its next check, within a moment."""
+        with contextlib.suppress(NoMatches):
+            self.query_one("#training-status", Static).update(
+                "Stopping after the current step... Your demonstrations are saved."
+            )
 
     def _sends_data_away(self) -> bool:
         """Whether the round about to run uses an online explainer (the session's choice)."""
@@ -140,6 +153,7 @@ class TrainingScreen(Screen[None]):
         self.stopped = True
         if self.is_mounted:
             self._draw_stages()
+            self.query_one("#training-heading", Static).update(self._heading())
             word = "stopped with an error" if failed else "was cancelled"
             self.query_one("#training-status", Static).update(
                 f"Training {word}. Your demonstrations are saved.\n"
@@ -164,5 +178,6 @@ class TrainingScreen(Screen[None]):
         """Start the round's pipeline again (finished stages are skipped by the pipeline)."""
         self.stopped = False
         self.app.start_round()
+        self.query_one("#training-heading", Static).update(self._heading())
         self.query_one("#training-status", Static).update("Training again...")
         self.refresh_bindings()
