@@ -33,8 +33,7 @@ class SessionStatus:
     """The round's rating, once given."""
     interview_done: bool = True
     """When finished: whether the closing questions were answered and saved (a quit can
-    leave them half answered; the session then resumes at the questions). Always True for a
-    session whose demonstrations are all simulated (`experiment`)."""
+    leave them half answered; the session then resumes at the questions)."""
 
     def describe(self) -> str:
         """One line for listings and resume prompts, e.g. 'Demonstration 8 of 15'."""
@@ -78,18 +77,13 @@ def session_status(session: Session) -> SessionStatus:
     if finished_at is not None:
         record = rounds[finished_at] if finished_at < len(rounds) else None
         interview = session.interview
-        answered = interview is not None and interview.completed_at is not None
-        # A session played only by simulated demonstrators has nobody to interview.
-        simulated = bool(session.demonstrations) and all(
-            demo.source != "human" for demo in session.demonstrations
-        )
         return SessionStatus(
             "finished",
             finished_at,
             0,
             0,
             rating=record.rating if record else None,
-            interview_done=answered or simulated,
+            interview_done=interview is not None and interview.completed_at is not None,
         )
 
     current = 0

@@ -81,29 +81,15 @@ def test_later_rounds() -> None:
     assert _status(session)[-1] == "Round 2 trained — results not yet reviewed"
 
 
-def _played_by_a_person(session: Session) -> Session:
-    session.demonstrations = [
-        d.model_copy(update={"source": "human"}) for d in session.demonstrations
-    ]
-    return session
-
-
 def test_finished_by_choice_or_interview() -> None:
-    session = _played_by_a_person(make_session(15, rounds=2))
+    session = make_session(15, rounds=2)
     session.rounds[1].rating, session.rounds[1].choice = 6, "finish"
     assert _status(session)[:2] == ("finished", 1)
     assert _status(session)[-1] == "Finished after 2 rounds — closing questions not done yet"
     session.interview = Interview(answers={}, completed_at="2026-12-13T22:00:00Z")
     assert _status(session)[-1] == "Finished after 2 rounds"
-    early = _played_by_a_person(make_session(4, rounds=0))
+    early = make_session(4, rounds=0)
     early.interview = Interview(answers={"improve": "More time."})  # a quit mid-interview
     assert _status(early)[0] == "finished"
     assert session_status(early).interview_done is False
     assert _status(early)[-1] == "Finished after 1 round — closing questions not done yet"
-    simulated = make_session(15, rounds=1)
-    simulated.demonstrations = [
-        d.model_copy(update={"source": "naive"}) for d in simulated.demonstrations
-    ]
-    simulated.rounds[0].choice = "finish"
-    assert session_status(simulated).interview_done  # an experiment's: nobody to interview
-    assert _status(simulated)[-1] == "Finished after 1 round"
