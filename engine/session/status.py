@@ -52,7 +52,7 @@ class SessionStatus:
             return f"Round {r} rated {self.rating} of 7 — choose: correct or finish"
         rounds = r + 1
         text = f"Finished after {rounds} round{'s' if rounds != 1 else ''}"
-        return text if self.interview_done else f"{text} — closing questions not done yet"
+        return text if self.interview_done else f"{text} — closing questions not answered"
 
 
 def round_complete(session: Session, record: RoundRecord) -> bool:

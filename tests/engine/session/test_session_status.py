@@ -85,11 +85,11 @@ def test_finished_by_choice_or_interview() -> None:
     session = make_session(15, rounds=2)
     session.rounds[1].rating, session.rounds[1].choice = 6, "finish"
     assert _status(session)[:2] == ("finished", 1)
-    assert _status(session)[-1] == "Finished after 2 rounds — closing questions not done yet"
+    assert _status(session)[-1] == "Finished after 2 rounds — closing questions not answered"
     session.interview = Interview(answers={}, completed_at="2026-12-13T22:00:00Z")
     assert _status(session)[-1] == "Finished after 2 rounds"
     early = make_session(4, rounds=0)
     early.interview = Interview(answers={"improve": "More time."})  # a quit mid-interview
     assert _status(early)[0] == "finished"
     assert session_status(early).interview_done is False
-    assert _status(early)[-1] == "Finished after 1 round — closing questions not done yet"
+    assert _status(early)[-1] == "Finished after 1 round — closing questions not answered"
