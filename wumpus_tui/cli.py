@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,6 +21,16 @@ EXPLAINERS = ("offline", "gemini", "openai")
 
 class UsageError(Exception):
     """A bad combination of arguments found after parsing (exit code 2)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM during a headless command: stopped like Ctrl+C (workers too), exit code 143."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    """Turn SIGTERM into `Terminated`, so a killed experiment stops its workers and leaves
+    no orphan processes (the default action would end only this process)."""
+    raise Terminated()
 
 
 def _version() -> str:
@@ -194,6 +205,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # --help, --version (0) and usage errors (2)
         return int(exit_.code or 0)
+    if args.command is not None:  # the TUI has its own signal handling
+        signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         if args.command == "experiment":
             from wumpus_tui.cli_commands import run_experiment_command
@@ -212,6 +225,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_usage(sys.stderr)
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2
+    except Terminated:
+        print(f"{PROG}: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130

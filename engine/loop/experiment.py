@@ -4,20 +4,14 @@ For every slip level and seed, one simulated session: 15 naive demonstrations, r
 `rounds` corrective rounds of 5 new demonstrations (by the corrective demonstrator, reading the
 round's feedback under the study condition) plus 10 drawn from the earlier ones. It returns one
 row per round, in the shape of the paper's Table 1, and optionally writes every session file.
-Sessions run in parallel processes (forked once the heavy imports are warm, so that torch is
-imported and its first-call costs are paid once, not once per process).
+Sessions run in parallel processes (`engine.loop.parallel`).
 """
 
 from __future__ import annotations
 
-import contextlib
-import multiprocessing
 import os
-import queue
-import sys
 import time
-from collections.abc import Callable, Iterator
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -172,10 +166,12 @@ def simulate_session(
     slip: float,
     seed: int,
     progress: ProgressCallback | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> tuple[list[dict[str, Any]], Session]:
     """Run one simulated session (naive start, corrective rounds) and return its rows and file.
 
-    Deterministic for (settings, slip, seed) apart from timings and the session id.
+    Deterministic for (settings, slip, seed) apart from timings and the session id. When
+    `should_stop()` turns true the running round stops at its next check (`Cancelled`).
     """
     from engine.simulation import simulate_demonstrations
 
@@ -219,7 +215,12 @@ def simulate_session(
                 progress(ExperimentProgress(slip, seed, index, settings.rounds, event))
 
         session = run_round(
-            session, save=save, options=options, explainer=explainer, progress=on_round
+            session,
+            save=save,
+            options=options,
+            explainer=explainer,
+            progress=on_round,
+            should_stop=should_stop,
         )
         rows.append(round_row(slip, seed, session, index))
         if progress is not None:
@@ -227,70 +228,6 @@ def simulate_session(
     session.rounds[-1].choice = "finish"
     save(session)
     return rows, session
-
-
-# -- parallel runs ---------------------------------------------------------------------------
-
-_worker_events: Any = None
-"""In a worker process only: the queue its progress events go to (set by `_init_worker`)."""
-
-
-def _init_worker(events: Any) -> None:
-    """Worker start-up: one torch/BLAS thread per process (two processes share two cores)."""
-    global _worker_events
-    _worker_events = events
-    os.environ["OMP_NUM_THREADS"] = "1"
-    if "torch" in sys.modules:
-        sys.modules["torch"].set_num_threads(1)
-    # BLAS threads spin-wait after each call: two processes with two each starve each other.
-    with contextlib.suppress(ImportError):
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(limits=1)
-
-
-def _worker_progress(event: ExperimentProgress) -> None:
-    """Send a progress event to the parent (round ends always, stage events best effort)."""
-    if _worker_events is not None and (
-        event.finished or event.event is None or event.event.fraction in (0.0, 1.0)
-    ):
-        _worker_events.put(event)
-
-
-def _run_job(settings: ExperimentSettings, slip: float, seed: int) -> tuple[list, Session]:
-    """A worker's job: one simulated session (pickled back: JSON would turn NaN into null)."""
-    return simulate_session(settings, slip, seed, _worker_progress)
-
-
-def warm_up(settings: ExperimentSettings) -> None:
-    """Import torch and pay its first-call costs once, before forking the workers.
-
-    Why: a forked child inherits the warm interpreter; otherwise each worker spends seconds
-    importing torch and running its first slow iterations.
-    """
-    import torch
-
-    from engine.irl import IRLSettings, learn_reward
-    from engine.simulation import simulate_demonstrations
-    from engine.world import WorldConfig
-
-    torch.set_num_threads(1)
-    config = WorldConfig(slip=settings.slips[0])
-    demos = simulate_demonstrations(config, "naive", 2, 0)
-    base = settings.irl_settings or IRLSettings()
-    tiny = replace(base, max_iterations=3, min_iterations=0)
-    learn_reward(config, demos, seed=0, settings=tiny)
-
-
-@contextlib.contextmanager
-def _pool(workers: int, events: Any) -> Iterator[ProcessPoolExecutor]:
-    """A process pool, forked where the platform allows (cheap start, warm imports)."""
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else None)
-    with ProcessPoolExecutor(
-        max_workers=workers, mp_context=context, initializer=_init_worker, initargs=(events,)
-    ) as pool:
-        yield pool
 
 
 def run_experiment(
@@ -307,38 +244,12 @@ def run_experiment(
         for slip, seed in jobs:
             results[(slip, seed)] = simulate_session(settings, slip, seed, progress)
     else:
-        warm_up(settings)
-        context = multiprocessing.get_context(
-            "fork" if "fork" in multiprocessing.get_all_start_methods() else None
-        )
-        events = context.SimpleQueue()
-        with _pool(workers, events) as pool:
-            futures = {
-                pool.submit(_run_job, settings, slip, seed): (slip, seed) for slip, seed in jobs
-            }
-            pending = set(futures)
-            while pending:
-                done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
-                _drain(events, progress)
-                for future in done:
-                    results[futures[future]] = future.result()
-            _drain(events, progress)
+        from engine.loop.parallel import run_in_processes
+
+        results = run_in_processes(settings, jobs, workers, progress)
     rows = sorted(
         (row for rows_, _ in results.values() for row in rows_),
         key=lambda r: (r["slip"], r["seed"], r["round"]),
     )
     sessions = tuple(results[job][1] for job in jobs)
     return ExperimentResult(tuple(rows), sessions, time.perf_counter() - started)
-
-
-def _drain(events: Any, progress: ProgressCallback | None) -> None:
-    """Pass the workers' queued progress events on to `progress`."""
-    while True:
-        try:
-            if events.empty():
-                return
-            event = events.get()
-        except (queue.Empty, OSError, EOFError):
-            return
-        if progress is not None:
-            progress(event)

@@ -73,6 +73,11 @@ class RoundCancelled(Cancelled):
         self.session = session
         self.stage = stage
 
+    def __reduce__(self) -> tuple[type, tuple[str, Session, PipelineStage]]:
+        """Pickle with every argument (an exception pickles only its message by default,
+        and unpickling then fails: a worker process could not report its cancellation)."""
+        return type(self), (str(self.args[0]), self.session, self.stage)
+
 
 @dataclass(frozen=True)
 class RoundOptions:

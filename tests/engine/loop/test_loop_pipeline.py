@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import pickle
 
 import numpy as np
 import pytest
@@ -104,6 +105,13 @@ def test_cancel_between_stages_keeps_the_saved_ones(session: Session, quick: Rou
     resumed = FakeSave()
     result = run_round(caught.value.session, save=resumed, options=quick)
     assert result.rounds[0].stages_done == ALL_DONE and len(resumed.snapshots) == 2
+    # It crosses a process boundary whole (the experiment's workers report it).
+    copy = pickle.loads(pickle.dumps(caught.value))
+    assert (str(copy), copy.stage, copy.session) == (
+        str(caught.value),
+        "attribute",
+        caught.value.session,
+    )
 
 
 def test_cancel_during_training_keeps_the_draw(session: Session) -> None:

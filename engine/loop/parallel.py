@@ -1,0 +1,200 @@
+"""Simulated sessions in parallel processes, for `run_experiment` (both cores of this machine).
+
+Workers are forked once the heavy imports are warm (`warm_up`), so torch is imported and its
+first-call costs are paid once, not once per process. An interrupt is the parent's alone:
+workers ignore Ctrl+C, the parent sets a stop event that every running round checks between
+learning iterations, cancels the jobs not started, and reads the progress queue until the
+workers are idle (a worker blocked on a full queue would never see the stop). What a stopped
+session saved before stays saved.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import queue
+import signal
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import replace
+from typing import Any
+
+from engine.errors import Cancelled
+from engine.loop.experiment import (
+    ExperimentProgress,
+    ExperimentSettings,
+    ProgressCallback,
+    simulate_session,
+)
+from engine.session.models import Session
+
+Results = dict[tuple[float, int], tuple[list, Session]]
+
+_worker_events: Any = None
+"""In a worker process only: the queue its progress events go to (set by `_init_worker`)."""
+_worker_stop: Any = None
+"""In a worker process only: the event the parent sets to stop every session."""
+
+STOP_GRACE_SECONDS = 10.0
+"""How long an interrupted run waits for its workers to stop before it kills them."""
+
+
+def _init_worker(events: Any, stop: Any) -> None:
+    """Worker start-up: one torch/BLAS thread per process (two processes share two cores).
+
+    Ctrl+C reaches every process of the terminal's group; workers ignore it and stop when
+    the parent sets `stop` instead, so the parent alone decides, and no worker goes on to
+    its next job (or blocks on a queue nobody reads) after an interrupt.
+    """
+    global _worker_events, _worker_stop
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler (see the CLI)
+    _worker_events, _worker_stop = events, stop
+    os.environ["OMP_NUM_THREADS"] = "1"
+    if "torch" in sys.modules:
+        sys.modules["torch"].set_num_threads(1)
+    # BLAS threads spin-wait after each call: two processes with two each starve each other.
+    with contextlib.suppress(ImportError):
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(limits=1)
+
+
+def _worker_progress(event: ExperimentProgress) -> None:
+    """Send a progress event to the parent (round ends always, stage events best effort)."""
+    if _worker_events is not None and (
+        event.finished or event.event is None or event.event.fraction in (0.0, 1.0)
+    ):
+        _worker_events.put(event)
+
+
+def _run_job(settings: ExperimentSettings, slip: float, seed: int) -> tuple[list, Session]:
+    """A worker's job: one simulated session (pickled back: JSON would turn NaN into null)."""
+    stop = _worker_stop.is_set if _worker_stop is not None else None
+    try:
+        return simulate_session(settings, slip, seed, _worker_progress, stop)
+    except Cancelled as error:  # the parent needs the fact, not the session snapshot
+        raise Cancelled(str(error)) from None
+
+
+def warm_up(settings: ExperimentSettings) -> None:
+    """Import torch and pay its first-call costs once, before forking the workers.
+
+    Why: a forked child inherits the warm interpreter; otherwise each worker spends seconds
+    importing torch and running its first slow iterations.
+    """
+    import torch
+
+    from engine.irl import IRLSettings, learn_reward
+    from engine.simulation import simulate_demonstrations
+    from engine.world import WorldConfig
+
+    torch.set_num_threads(1)
+    config = WorldConfig(slip=settings.slips[0])
+    demos = simulate_demonstrations(config, "naive", 2, 0)
+    base = settings.irl_settings or IRLSettings()
+    tiny = replace(base, max_iterations=3, min_iterations=0)
+    learn_reward(config, demos, seed=0, settings=tiny)
+
+
+def _context() -> Any:
+    """The multiprocessing context: fork where the platform allows (cheap start, warm imports)."""
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else None)
+
+
+@contextlib.contextmanager
+def _pool(workers: int, events: Any, stop: Any) -> Iterator[ProcessPoolExecutor]:
+    """A process pool whose workers report to `events` and stop when `stop` is set."""
+    pool = ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=_context(),
+        initializer=_init_worker,
+        initargs=(events, stop),
+    )
+    try:
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _collect(
+    futures: dict[Any, tuple[float, int]],
+    results: dict[tuple[float, int], tuple[list, Session]],
+    events: Any,
+    progress: ProgressCallback | None,
+) -> None:
+    """Wait for every job, passing progress on; a failed job's error is raised here."""
+    pending = set(futures)
+    while pending:
+        done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
+        _drain(events, progress)
+        for future in done:
+            results[futures[future]] = future.result()
+    _drain(events, progress)
+
+
+def _stop_workers(
+    pool: ProcessPoolExecutor, futures: dict[Any, tuple[float, int]], events: Any, stop: Any
+) -> None:
+    """Cancel the jobs not started, ask the running ones to stop, and wait for them while
+    reading their queue; kill any still running after `STOP_GRACE_SECONDS`.
+
+    A second Ctrl+C while this runs is swallowed: leaving now would orphan the workers.
+    """
+    stop.set()
+    for future in futures:
+        future.cancel()
+    deadline = time.monotonic() + STOP_GRACE_SECONDS
+    running = [future for future in futures if not future.done()]
+    while running and time.monotonic() < deadline:
+        with contextlib.suppress(BaseException):
+            wait(running, timeout=0.1)
+            _drain(events, None)
+        running = [future for future in running if not future.done()]
+    if running:
+        # No public way to end a pool's workers before Python 3.14 (terminate_workers).
+        for process in list(getattr(pool, "_processes", {}).values()):
+            with contextlib.suppress(Exception):
+                process.kill()
+
+
+def _drain(events: Any, progress: ProgressCallback | None) -> None:
+    """Pass the workers' queued progress events on to `progress`."""
+    while True:
+        try:
+            if events.empty():
+                return
+            event = events.get()
+        except (queue.Empty, OSError, EOFError):
+            return
+        if progress is not None:
+            progress(event)
+
+
+def run_in_processes(
+    settings: ExperimentSettings,
+    jobs: Sequence[tuple[float, int]],
+    workers: int,
+    progress: ProgressCallback | None,
+) -> Results:
+    """Run every (slip, seed) job in `workers` processes; results by job.
+
+    On any exception here (Ctrl+C, SIGTERM turned into one by the CLI, a failed job) the
+    workers are stopped before it propagates, and none is left behind.
+    """
+    warm_up(settings)
+    context = _context()
+    events, stop = context.SimpleQueue(), context.Event()
+    results: Results = {}
+    with _pool(workers, events, stop) as pool:
+        futures = {pool.submit(_run_job, settings, slip, seed): (slip, seed) for slip, seed in jobs}
+        try:
+            _collect(futures, results, events, progress)
+        except BaseException:
+            _stop_workers(pool, futures, events, stop)
+            raise
+    return results
