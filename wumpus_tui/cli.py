@@ -43,7 +43,15 @@ def _version() -> str:
         return "0.1.0"
 
 
-def _add_sessions_dir(parser: argparse.ArgumentParser, *, top: bool) -> None:
+SESSIONS_DIR_HELP = "the sessions folder (default: $WUMPUS_TUI_SESSIONS_DIR or the user data dir)"
+EXPERIMENT_SESSIONS_DIR_HELP = (
+    "write one session file per simulated session into DIR (default: none are written)"
+)
+
+
+def _add_sessions_dir(
+    parser: argparse.ArgumentParser, *, top: bool, help: str = SESSIONS_DIR_HELP
+) -> None:
     """`--sessions-dir` on the main parser and on every subcommand (before or after it)."""
     parser.add_argument(
         "--sessions-dir",
@@ -51,7 +59,7 @@ def _add_sessions_dir(parser: argparse.ArgumentParser, *, top: bool) -> None:
         metavar="DIR",
         # On subcommands SUPPRESS keeps a value given before the subcommand.
         default=None if top else argparse.SUPPRESS,
-        help="the sessions folder (default: $WUMPUS_TUI_SESSIONS_DIR or the user data dir)",
+        help=help,
     )
 
 
@@ -142,7 +150,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="evaluate policies exactly by dynamic programming (episodes 0)",
     )
-    _add_sessions_dir(exp, top=False)
+    _add_sessions_dir(exp, top=False, help=EXPERIMENT_SESSIONS_DIR_HELP)
 
     con = commands.add_parser(
         "consistency",
@@ -166,7 +174,12 @@ def build_parser() -> argparse.ArgumentParser:
     con.add_argument("--json", action="store_true", help="print the numbers as JSON")
     _add_sessions_dir(con, top=False)
 
-    ses = commands.add_parser("sessions", help="list sessions and where each stands")
+    ses = commands.add_parser(
+        "sessions",
+        help="list sessions and where each stands",
+        description="List every session file of the sessions folder with where it stands; "
+        "unreadable files are listed with the reason.",
+    )
     ses.add_argument("--json", action="store_true", help="print the listing as JSON")
     _add_sessions_dir(ses, top=False)
     return parser

@@ -73,6 +73,36 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
+def _usable_explainer(choice: str | None, condition: str = "explained") -> Any:
+    """The explainer settings, refusing before any work an LLM that cannot possibly answer
+    (Gemini with no key): every round would fall back to the offline text, silently."""
+    settings = explainer_settings(choice)
+    if condition == "explained" and settings.explainer == "gemini" and not settings.gemini_api_key:
+        raise UsageError(
+            "the gemini explainer needs a key: set GEMINI_API_KEY or GOOGLE_API_KEY "
+            "(or use --explainer offline)"
+        )
+    return settings
+
+
+def _fallback_note(sessions: Any, explainer: str) -> str | None:
+    """How many explanations of the run came from the offline fallback, if any did."""
+    explanations = [
+        record.explanation
+        for session in sessions
+        for record in session.rounds
+        if record.explanation is not None
+    ]
+    fell_back = sum(e.fallback_from is not None for e in explanations)
+    if not fell_back:
+        return None
+    return (
+        f"{fell_back} of {len(explanations)} explanations came from the offline fallback "
+        f"because the {explainer} explainer did not answer; those rounds measure the offline "
+        "explainer (the session files record each fallback)"
+    )
+
+
 def run_experiment_command(args: argparse.Namespace) -> int:
     """`wumpus-tui experiment`: run, then print Table 1 (or JSON); plots and files on request."""
     from engine.loop.experiment import ExperimentSettings, run_experiment
@@ -91,7 +121,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     sessions_dir = getattr(args, "sessions_dir", None)
     for flag, folder in (("--plots", args.plots), ("--sessions-dir", sessions_dir)):
         _writable_folder(flag, folder)  # before the run: a long run must not end in a typo
-    explainer = explainer_settings(args.explainer)
+    explainer = _usable_explainer(args.explainer, args.condition)
     seeds = tuple(dict.fromkeys(args.seeds)) if args.seeds else (args.seed,)
     settings = ExperimentSettings(
         slips=tuple(dict.fromkeys(args.slip)),
@@ -112,14 +142,19 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     seconds = time.perf_counter() - started
+    note = _fallback_note(result.sessions, explainer.explainer)
+    if note is not None:
+        print(f"wumpus-tui: warning: {note}", file=sys.stderr)
     if args.json:
         rows = [{k: _json_safe(v) for k, v in row.items()} for row in result.rows]
         print(json.dumps({"rows": rows, "seconds": seconds}, allow_nan=False))
     else:
         games = "exact evaluation" if args.exact else f"{args.episodes} episodes"
+        used = explainer.explainer if args.condition == "explained" else "none"
+        fallback = " (with offline fallbacks)" if note else ""
         title = (
-            f"Corrective loop: condition {args.condition}, explainer {explainer.explainer}, "
-            f"naive start, {games}, {seconds:.1f} s"
+            f"Corrective loop: condition {args.condition}, explainer {used}{fallback}, "
+            f"{args.sampling} draw, naive start, {games}, {seconds:.1f} s"
         )
         print(format_table(result.rows, title=title))
         if settings.sessions_dir is not None:
@@ -129,7 +164,12 @@ def run_experiment_command(args: argparse.Namespace) -> int:
             for path in write_violin_plots(result.sessions, args.plots):
                 print(f"wrote {path}", file=sys.stderr)
         except OSError as error:
-            print(f"warning: could not write the plots: {error.strerror}", file=sys.stderr)
+            reason = error.strerror or str(error)
+            print(
+                f"wumpus-tui: error: could not write the plots in {args.plots}: {reason} "
+                "(the results above are complete)",
+                file=sys.stderr,
+            )
             return 1
     return 0
 
@@ -165,7 +205,7 @@ def run_consistency_command(args: argparse.Namespace) -> int:
         raise UsageError(
             f"--round {index}: session {session.id} has Shapley values for rounds {ready}"
         )
-    settings = explainer_settings(args.explainer)
+    settings = _usable_explainer(args.explainer)
     explainer = make_explainer(settings)
     context = explanation_context(session, index)
 
@@ -178,9 +218,23 @@ def run_consistency_command(args: argparse.Namespace) -> int:
     if sys.stderr.isatty():
         sys.stderr.write("\r\x1b[2K")
     data = {"session": session.id, "round": index, **result.to_dict()}
+    never = result.fallbacks == result.runs and settings.explainer != "offline"
+    if never:
+        print(
+            f"wumpus-tui: error: the {settings.explainer} explainer never answered: all "
+            f"{result.runs} runs fell back to the offline explanation, so these figures "
+            "measure nothing (check the key, the address and the network)",
+            file=sys.stderr,
+        )
+    elif result.fallbacks:
+        print(
+            f"wumpus-tui: warning: {result.fallbacks} of {result.runs} runs fell back to the "
+            "offline explanation; they make the agreement look higher",
+            file=sys.stderr,
+        )
     if args.json:
         print(json.dumps(data))
-        return 0
+        return 1 if never else 0
     print(
         f"Consistency of {result.backend} ({result.model}) on session {session.id}, "
         f"round {index}: {result.runs} runs"
@@ -201,7 +255,7 @@ def run_consistency_command(args: argparse.Namespace) -> int:
         f"  offline fallbacks: {result.fallbacks}; runs with contradictions: "
         f"{result.contradiction_runs}"
     )
-    return 0
+    return 1 if never else 0
 
 
 def run_sessions_command(args: argparse.Namespace) -> int:
@@ -210,6 +264,8 @@ def run_sessions_command(args: argparse.Namespace) -> int:
     from engine.session.errors import printable
 
     store = SessionStore(getattr(args, "sessions_dir", None))
+    if store.folder.exists() and not store.folder.is_dir():
+        raise UsageError(f"--sessions-dir {store.folder}: this is a file, not a folder")
     entries = store.list()
     if args.json:
         print(
@@ -235,10 +291,21 @@ def run_sessions_command(args: argparse.Namespace) -> int:
         print(f"No sessions in {printable(str(store.folder))}")
         return 0
     print(f"Sessions in {printable(str(store.folder))}:")
-    width = max(len(entry.id or printable(entry.path.name)) for entry in entries)
     for entry in entries:
+        # The file's stem always opens it (--session, consistency); the id only when the
+        # file is named after it. Two lines each, so 80 columns never cut a status.
+        handle = printable(entry.path.stem if entry.path.suffix == ".json" else entry.path.name)
         if entry.ok and entry.status is not None:
-            print(f"  {entry.id:<{width}}  {entry.status.describe()}  ({entry.name})")
+            print(f"  {handle}  ({printable(entry.name)})")
+            print(_indented(entry.status.describe()))
         else:
-            print(f"  {printable(entry.path.name):<{width}}  unreadable: {entry.error}")
+            print(f"  {printable(entry.path.name)}")
+            print(_indented(f"unreadable: {entry.error}"))
     return 0
+
+
+def _indented(text: str) -> str:
+    """A listing's second line, wrapped under its first at 80 columns."""
+    import textwrap
+
+    return textwrap.fill(text, width=80, initial_indent=" " * 6, subsequent_indent=" " * 6)

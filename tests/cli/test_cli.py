@@ -123,8 +123,17 @@ def test_sessions_lists_examples_and_names_a_corrupt_file(
     assert main(["sessions", "--sessions-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "example-two-rounds" in out and "Round 1" in out
-    line = next(line for line in out.splitlines() if "broken.json" in line)
-    assert "unreadable" in line
+    lines = out.splitlines()
+    broken = next(i for i, line in enumerate(lines) if line.strip() == "broken.json")
+    assert lines[broken + 1].strip().startswith("unreadable:")
+    assert all(len(line) <= 80 for line in lines[1:])  # nothing wraps in 80 columns
+    # The listed handle opens the session even when the file is not named after its id.
+    shutil.copy(tmp_path / "example-two-rounds.json", tmp_path / "copy.json")
+    assert main(["sessions", "--sessions-dir", str(tmp_path)]) == 0
+    assert "  copy  (" in capsys.readouterr().out
+    assert main(["consistency", "copy", "--runs", "1", "--sessions-dir", str(tmp_path)]) == 0
+    capsys.readouterr()
+    (tmp_path / "copy.json").unlink()
     assert main(["--sessions-dir", str(tmp_path), "sessions", "--json"]) == 0
     listing = json.loads(capsys.readouterr().out)["sessions"]
     assert {e["file"] for e in listing} == {"example-two-rounds.json", "broken.json"}
