@@ -265,7 +265,7 @@ def run_sessions_command(args: argparse.Namespace) -> int:
 
     store = SessionStore(getattr(args, "sessions_dir", None))
     if store.folder.exists() and not store.folder.is_dir():
-        raise UsageError(f"--sessions-dir {store.folder}: this is a file, not a folder")
+        raise ValueError(f"--sessions-dir {store.folder}: this is a file, not a folder")
     entries = store.list()
     if args.json:
         print(

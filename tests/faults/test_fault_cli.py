@@ -77,7 +77,7 @@ def test_sessions_lists_good_files_and_names_every_bad_one(tmp_path: Path) -> No
     assert text.returncode == 0 and "Traceback" not in text.stderr, text.stderr
     assert good.id in text.stdout
     for name in made:
-        assert re.search(rf"^  {re.escape(name)} +unreadable: ", text.stdout, re.M), name
+        assert re.search(rf"^  {re.escape(name)}\n +unreadable: ", text.stdout, re.M), name
     entries = json.loads(listed.stdout)["sessions"]
     assert {e["file"] for e in entries if e["error"]} == set(made)
     assert [e["id"] for e in entries if not e["error"]] == [good.id]
@@ -170,6 +170,7 @@ def test_unreadable_files_through_the_cli(
     assert len(errors) == 2 and all(os.strerror(code) in line for line in errors), err
     assert "Traceback" not in err + out
     assert re.search(
-        rf"{re.escape(path.name)} +unreadable: the file cannot be read \({os.strerror(code)}\)", out
+        rf"{re.escape(path.name)}\n +unreadable: the file cannot be read \({os.strerror(code)}\)",
+        out,
     ), out
     assert_unchanged(before, snapshot(tmp_path), allow_new_locks=False)
