@@ -56,7 +56,7 @@ class WumpusApp(RoundWork, App[int]):
         Binding("ctrl+q", "quit", "Save & quit", show=False, priority=True),
         Binding("q", "quit", "Save & quit"),
         Binding("ctrl+c", "interrupt", "Cancel work", show=False, priority=True),
-        Binding("question_mark", "help", "Help", key_display="?"),
+        Binding("question_mark,f1", "help", "Help", key_display="?"),
         Binding("f2,ctrl+t", "toggle_contrast", "Contrast"),
     ]
 
@@ -82,6 +82,8 @@ class WumpusApp(RoundWork, App[int]):
         self.latest_progress: tuple[ProgressInfo, tuple[float, ...]] | None = None
         self._quitting = False
         self._asking_to_quit = False
+        self.farewell: str | None = None
+        """Printed by `run_app` after a quit that saved: where the session stands."""
 
     @property
     def store(self) -> SessionStore:
@@ -389,4 +391,7 @@ def run_app(sessions_dir: Path | None, session: str | None, explainer_settings: 
     app = make_app(sessions_dir, explainer_settings, session=reference, handle_signals=True)
     result = app.run()
     # A crash (an exception the app could not handle) sets return_code 1 and returns None.
-    return app.return_code or int(result or 0)
+    code = app.return_code or int(result or 0)
+    if code == 0 and app.farewell:
+        print(app.farewell)
+    return code

@@ -325,6 +325,9 @@ class RoundWork:
         self._quitting = True
         error = await self.save_for_exit()
         if error is None:
+            from wumpus_tui.farewell import farewell_text
+
+            self.farewell = farewell_text(self.session, self.screen)
             self.close_session()
             self.exit(0)
             return

@@ -65,10 +65,14 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         await pilot.press("n", "enter")
         for _ in range(3):
             await play_one(pilot, app)
-        await pilot.press("down")  # an unfinished game is not a demonstration
+        await pilot.press("space", "down")  # an unfinished game is not a demonstration
         app.session.name = "Renamed before q"  # in memory only: just q's save writes it
         await pilot.press("q")
     assert app.return_code == 0
+    assert app.farewell == (
+        'Saved "Renamed before q": Demonstration 4 of 15. The game you had started was not '
+        "kept.\nRun wumpus-tui to go on where you stopped."
+    )
     assert len(only_session(sessions_dir).demonstrations) == 3
     assert only_session(sessions_dir).name == "Renamed before q"
     again = build_app(sessions_dir)

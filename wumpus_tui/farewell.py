@@ -1,0 +1,25 @@
+"""The line printed after the app has quit: where the session stands and how to go on.
+
+Why: after `q` the terminal is left blank; an older user (or one whose SSH window was closed)
+should not have to guess whether the work was kept, or that a game in progress was not.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from engine.session import Session, session_status
+
+
+def farewell_text(session: Session | None, screen: Any) -> str | None:
+    """The text for `session` as the user left it on `screen` (None without a session)."""
+    if session is None:
+        return None
+    status = session_status(session)
+    episode = getattr(screen, "episode", None)
+    in_a_game = episode is not None and episode.steps and not getattr(screen, "game_over", True)
+    unfinished = " The game you had started was not kept." if in_a_game else ""
+    return (
+        f'Saved "{session.name}": {status.describe()}.{unfinished}\n'
+        "Run wumpus-tui to go on where you stopped."
+    )
