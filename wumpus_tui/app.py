@@ -56,7 +56,10 @@ class WumpusApp(RoundWork, App[int]):
         Binding("ctrl+q", "quit", "Save & quit", show=False, priority=True),
         Binding("q", "quit", "Save & quit"),
         Binding("ctrl+c", "interrupt", "Cancel work", show=False, priority=True),
-        Binding("question_mark,f1", "help", "Help", key_display="?"),
+        Binding("question_mark", "help", "Help", key_display="?"),
+        # Where a text field takes `?` as a letter, F1 still opens help (not in the footer,
+        # which would then show `?` on screens where it types).
+        Binding("f1", "help", "Help", show=False),
         Binding("f2,ctrl+t", "toggle_contrast", "Contrast"),
     ]
 

@@ -36,3 +36,14 @@ async def test_results_help_has_no_sideways_or_copy_keys(sessions_dir: Path) -> 
         assert rows["Page Down"] == "PgDn"
         for noise in ("Scroll Left", "Scroll Right", "Page Left", "Copy selected text"):
             assert noise not in rows
+
+
+async def test_f1_opens_help_where_question_mark_is_a_letter(sessions_dir: Path) -> None:
+    saved_session(sessions_dir, rounds=1)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter", "f", "6", "question_mark")  # the closing questions
+        assert not isinstance(app.screen, HelpScreen)
+        assert app.screen.query_one("#answer-understood").value == "?"
+        await pilot.press("f1")
+        assert isinstance(app.screen, HelpScreen)

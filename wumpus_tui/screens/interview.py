@@ -37,7 +37,7 @@ class InterviewScreen(Screen[None]):
         with VerticalScroll(id="interview"):
             yield Static(
                 "Answer in your own words (any answer may be left empty). "
-                "Enter moves to the next question.",
+                "Enter moves to the next question; F1 shows the keys.",
                 classes="hint",
             )
             for number, (key, question) in enumerate(INTERVIEW_QUESTIONS, start=1):

@@ -49,7 +49,9 @@ class NewSessionScreen(Screen[None]):
             with RadioSet(id="explainer"):
                 for label, name in EXPLAINERS:
                     yield ChoiceButton(label, value=name == chosen)
-            yield Static("Press Enter to start your first demonstration.", classes="hint")
+            yield Static(
+                "Press Enter to start your first demonstration (F1: the keys).", classes="hint"
+            )
         yield Footer(compact=True)
 
     def action_accept(self) -> None:
