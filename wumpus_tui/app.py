@@ -245,12 +245,21 @@ class WumpusApp(RoundWork, App[int]):
         try:
             # A store of its own: loading through ours would make it save back to the example.
             example = SessionStore(path.parent).load(path)
-            copy = example.model_copy(update={"id": make_session_id(example.name)})
+            name = self._copy_name(example.name)
+            copy = example.model_copy(update={"id": make_session_id(name), "name": name})
             target = self.store.save(copy, path=self.store.path_for(copy.id))
         except (SessionError, OSError) as error:
             self.show_error("The example cannot be opened", str(error))
             return
         self.open_session(target.stem)
+
+    def _copy_name(self, name: str) -> str:
+        """`name (copy N)`: each copy of an example reads apart in the list of sessions."""
+        taken = {entry.name for entry in self.store.list() if entry.ok}
+        number = 1
+        while f"{name} (copy {number})" in taken:
+            number += 1
+        return f"{name} (copy {number})"
 
     def try_save(self) -> str | None:
         """Save the open session; the failure in words, or None once it is on disk."""

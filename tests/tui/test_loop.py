@@ -210,3 +210,17 @@ async def test_example_opens_as_a_copy(sessions_dir: Path, tmp_path: Path) -> No
     assert (examples / f"{original.id}.json").read_bytes() == before
     copy = only_session(sessions_dir)
     assert copy.id != original.id and copy.rounds[1].rating == 3
+
+
+async def test_each_copy_of_an_example_has_its_own_name(sessions_dir: Path, tmp_path: Path) -> None:
+    examples = tmp_path / "examples"
+    examples.mkdir()
+    saved_session(examples, "Example: two rounds", rounds=2, reviewed=True)
+    for _ in range(2):
+        app = build_app(sessions_dir, examples_dir=examples)
+        async with app.run_test(size=(80, 24)) as pilot:
+            await pilot.press("e", "enter")
+            assert isinstance(app.screen, ResultsScreen)
+            await pilot.press("q")
+    names = sorted(entry.name for entry in SessionStore(sessions_dir).list())
+    assert names == ["Example: two rounds (copy 1)", "Example: two rounds (copy 2)"]
