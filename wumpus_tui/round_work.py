@@ -91,12 +91,10 @@ class RoundGate:
 
 def redact_text(text: str) -> str:
     """`text` without the values of secret-looking environment variables (API keys)."""
-    from engine.session.redaction import REDACTED, redact_secrets, secret_values
+    from engine.session.redaction import redact_plain, redact_secrets
 
     text = redact_secrets(text.encode("utf-8", "replace")).decode("utf-8", "replace")
-    for value in secret_values():
-        text = text.replace(value, REDACTED)
-    return text
+    return redact_plain(text)
 
 
 def write_log(folder: Path, text: str) -> Path:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Mapping
 
 SECRET_SUFFIXES = ("API_KEY", "_KEY", "_TOKEN", "_SECRET", "_PASSWORD")
@@ -38,6 +39,13 @@ def redact_secrets(data: bytes, environ: Mapping[str, str] | None = None) -> byt
     """
     for value in secret_values(environ):
         encoded = json.dumps(value, ensure_ascii=False)[1:-1].encode("utf-8")
-        if encoded in data:
-            data = data.replace(encoded, REDACTED.encode())
+        # Any letter case: a service may echo a key lower-cased in its error message.
+        data = re.sub(re.escape(encoded), REDACTED.encode(), data, flags=re.IGNORECASE)
     return data
+
+
+def redact_plain(text: str, environ: Mapping[str, str] | None = None) -> str:
+    """Plain `text` (a log line, a traceback) with every secret value, in any case, replaced."""
+    for value in secret_values(environ):
+        text = re.sub(re.escape(value), REDACTED, text, flags=re.IGNORECASE)
+    return text

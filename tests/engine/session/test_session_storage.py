@@ -115,12 +115,15 @@ def test_api_keys_never_enter_the_file(store: SessionStore, monkeypatch) -> None
     session = full_session()
     # An SDK error message that echoed the key, stored as a check of the explanation.
     explanation = session.rounds[0].explanation
-    leaked = explanation.checks[0].model_copy(update={"message": f"401 for key {key}"})
+    leaked = explanation.checks[0].model_copy(
+        update={"message": f"401 for key {key}; as the service logged it: {key.lower()}"}
+    )
     session.rounds[0].explanation = explanation.model_copy(update={"checks": (leaked,)})
     session.name = 'named sk-also/fake"key'
     path = store.save(session)
     data = path.read_bytes()
     assert key.encode() not in data and b"sk-also" not in data
+    assert key.lower().encode() not in data  # any letter case
     assert b"[redacted]" in data
     assert store.load(session.id).name == "named [redacted]"
 
