@@ -49,13 +49,20 @@ EXPERIMENT_SESSIONS_DIR_HELP = (
 )
 
 
+def folder_argument(text: str) -> Path:
+    """A folder given on the command line; an empty one is refused (Path('') means '.')."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("needs a folder name")
+    return Path(text)
+
+
 def _add_sessions_dir(
     parser: argparse.ArgumentParser, *, top: bool, help: str = SESSIONS_DIR_HELP
 ) -> None:
     """`--sessions-dir` on the main parser and on every subcommand (before or after it)."""
     parser.add_argument(
         "--sessions-dir",
-        type=Path,
+        type=folder_argument,
         metavar="DIR",
         # On subcommands SUPPRESS keeps a value given before the subcommand.
         default=None if top else argparse.SUPPRESS,
@@ -109,9 +116,9 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument(
         "--episodes",
         type=int,
-        default=1000,
+        default=None,
         metavar="N",
-        help="evaluation episodes per round (default: 1000)",
+        help="evaluation episodes per round (default: 1000; not with --exact)",
     )
     exp.add_argument(
         "--explainer",
@@ -131,7 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     exp.add_argument(
         "--plots",
-        type=Path,
+        type=folder_argument,
         metavar="DIR",
         help="write PNG violin plots of the Shapley values per slip level",
     )
@@ -191,7 +198,9 @@ def explainer_settings(choice: str | None):  # -> ExplainerSettings (imported la
 
     from engine.explanation import ExplainerSettings
 
-    settings = ExplainerSettings.from_env(os.environ)
+    # A choice on the command line wins over WUMPUS_TUI_EXPLAINER, even a malformed one.
+    environ = {**os.environ, "WUMPUS_TUI_EXPLAINER": choice} if choice else os.environ
+    settings = ExplainerSettings.from_env(environ)
     return replace(settings, explainer=choice) if choice else settings
 
 

@@ -110,6 +110,9 @@ def run_experiment_command(args: argparse.Namespace) -> int:
 
     if args.rounds < 0:
         raise UsageError(f"--rounds must be 0 or more, got {args.rounds}")
+    if args.exact and args.episodes is not None:
+        raise UsageError("--exact evaluates every possible game exactly; drop --episodes")
+    args.episodes = 1000 if args.episodes is None else args.episodes
     if args.episodes < 1:
         raise UsageError(f"--episodes must be 1 or more, got {args.episodes}")
     if args.workers < 1:
@@ -192,8 +195,8 @@ def run_consistency_command(args: argparse.Namespace) -> int:
     from engine.loop.pipeline import explanation_context
     from engine.session import SessionStore
 
-    if args.runs < 1:
-        raise UsageError(f"--runs must be 1 or more, got {args.runs}")
+    if args.runs < 2:
+        raise UsageError(f"--runs must be 2 or more (agreement needs a pair), got {args.runs}")
     store = SessionStore(getattr(args, "sessions_dir", None))
     path = store.resolve(args.session)
     session = store.load(path)

@@ -115,7 +115,9 @@ def _explainer(backend: Backend) -> Any:
     """The explainer of `backend`, its settings read from this process's environment."""
     from engine.explanation import ExplainerSettings, make_explainer
 
-    settings = replace(ExplainerSettings.from_env(os.environ), explainer=backend)
+    # The experiment's own choice wins over WUMPUS_TUI_EXPLAINER (even a malformed one).
+    environ = {**os.environ, "WUMPUS_TUI_EXPLAINER": backend}
+    settings = replace(ExplainerSettings.from_env(environ), explainer=backend)
     return make_explainer(settings)
 
 

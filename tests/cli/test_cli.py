@@ -50,6 +50,24 @@ def test_usage_errors_exit_two(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["experiment", "--rounds", "-1"]) == 2
     err = capsys.readouterr().err
     assert "--rounds must be 0 or more" in err and "Traceback" not in err
+    # CLI review: flags that would be silently ignored, or mean nothing, are refused.
+    assert main(["experiment", "--exact", "--episodes", "50", "--rounds", "0"]) == 2
+    assert "drop --episodes" in capsys.readouterr().err
+    assert main(["experiment", "--plots", "", "--rounds", "0"]) == 2
+    assert "needs a folder name" in capsys.readouterr().err
+    assert main(["consistency", "any", "--runs", "1"]) == 2
+    assert "agreement needs a pair" in capsys.readouterr().err
+
+
+def test_an_explicit_explainer_wins_over_a_bad_environment(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("WUMPUS_TUI_EXPLAINER", "bogus")
+    argv = ["experiment", "--explainer", "offline", "--slip", "0", "--rounds", "0"]
+    assert main([*argv, "--episodes", "10"]) == 0
+    capsys.readouterr()
+    assert main(["experiment", "--slip", "0", "--rounds", "0", "--episodes", "10"]) != 0
+    assert "WUMPUS_TUI_EXPLAINER" in capsys.readouterr().err
 
 
 def test_bad_output_folders_and_negative_seeds_fail_before_the_run(
@@ -131,7 +149,7 @@ def test_sessions_lists_examples_and_names_a_corrupt_file(
     shutil.copy(tmp_path / "example-two-rounds.json", tmp_path / "copy.json")
     assert main(["sessions", "--sessions-dir", str(tmp_path)]) == 0
     assert "  copy  (" in capsys.readouterr().out
-    assert main(["consistency", "copy", "--runs", "1", "--sessions-dir", str(tmp_path)]) == 0
+    assert main(["consistency", "copy", "--runs", "2", "--sessions-dir", str(tmp_path)]) == 0
     capsys.readouterr()
     (tmp_path / "copy.json").unlink()
     assert main(["--sessions-dir", str(tmp_path), "sessions", "--json"]) == 0

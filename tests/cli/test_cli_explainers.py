@@ -28,7 +28,7 @@ def test_gemini_without_a_key_is_refused_before_any_work(
     assert main(["experiment", "--explainer", "gemini", "--slip", "0", "--rounds", "0"]) == 2
     assert "needs a key: set GEMINI_API_KEY" in capsys.readouterr().err
     shutil.copy(EXAMPLES / "example-two-rounds.json", tmp_path)
-    argv = ["consistency", "example-two-rounds", "--explainer", "gemini", "--runs", "1"]
+    argv = ["consistency", "example-two-rounds", "--explainer", "gemini", "--runs", "2"]
     assert main([*argv, "--sessions-dir", str(tmp_path)]) == 2
     # Without explanations (condition none) no key is needed.
     argv = ["experiment", "--explainer", "gemini", "--condition", "none", "--slip", "0"]
@@ -40,7 +40,7 @@ def test_consistency_of_an_explainer_that_never_answered_fails(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     shutil.copy(EXAMPLES / "example-two-rounds.json", tmp_path)
-    argv = ["consistency", "example-two-rounds", "--explainer", "openai", "--runs", "1"]
+    argv = ["consistency", "example-two-rounds", "--explainer", "openai", "--runs", "2"]
     assert main([*argv, "--sessions-dir", str(tmp_path)]) == 1
     err = capsys.readouterr().err
     assert "the openai explainer never answered" in err and "measure nothing" in err
