@@ -102,13 +102,15 @@ class ReplayScreen(Screen[None]):
         grid = self.query_one(WorldGrid)
         grid.state = self.frames[self.frame]
         last = len(self.frames) - 1
-        line = f"Game {self.episode_number}, step {self.frame} of {last}"
+        # The length only once the game is over: "step 0 of 2" would give the ending away.
+        line = f"Game {self.episode_number}, step {self.frame}"
         if self.frame == last:
-            line += f"\nThe agent {OUTCOME_WORDS[self.outcome]}."
+            line += f" (the last)\nThe agent {OUTCOME_WORDS[self.outcome]}."
         self.query_one("#replay-step", Static).update(line)
         state = "paused" if self.paused else "playing"
         self.query_one("#replay-speed", Static).update(
-            f"Speed: {SPEEDS[self.speed_index]:g} steps a second ({state})"
+            f"Speed: {SPEEDS[self.speed_index]:g} "
+            f"step{'' if SPEEDS[self.speed_index] == 1 else 's'} a second ({state})"
         )
         tally = self.tally
         self.query_one("#replay-tally", Static).update(

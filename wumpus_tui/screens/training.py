@@ -41,6 +41,10 @@ STAGE_ALIASES = {
 }
 
 
+LOSS_LABEL = "Loss (lower: closer to your games)"
+"""The learner's loss in words a demonstrator can follow, and its name for researchers."""
+
+
 def stage_key(name: str) -> str:
     """The screen's name for a pipeline stage (the loop may say 'trained' or 'training')."""
     return STAGE_ALIASES.get(name, name)
@@ -67,7 +71,7 @@ class TrainingScreen(Screen[None]):
             yield Static(self._heading(), id="training-heading", classes="heading")
             yield Static(id="stages")
             yield ProgressBar(total=1.0, show_eta=False, id="bar")
-            yield Static("Loss: —", id="loss")
+            yield Static(f"{LOSS_LABEL}: —", id="loss")
             yield Sparkline([], id="loss-curve")
             yield Static(id="training-status")
             if self._sends_data_away():
@@ -144,7 +148,7 @@ class TrainingScreen(Screen[None]):
             trend = ""
             if len(losses) > 1:
                 trend = " (falling)" if losses[-1] < losses[0] else " (not falling yet)"
-            self.query_one("#loss", Static).update(f"Loss: {losses[-1]:.3f}{trend}")
+            self.query_one("#loss", Static).update(f"{LOSS_LABEL}: {losses[-1]:.3f}{trend}")
         if info.message:
             self.query_one("#training-status", Static).update(info.message)
 
