@@ -405,5 +405,9 @@ def run_app(sessions_dir: Path | None, session: str | None, explainer_settings: 
     # A crash (an exception the app could not handle) sets return_code 1 and returns None.
     code = app.return_code or int(result or 0)
     if code == 0 and app.farewell:
-        print(app.farewell)
+        import shutil
+        import textwrap
+
+        width = max(40, min(shutil.get_terminal_size().columns, 100) - 1)
+        print("\n".join(textwrap.fill(line, width) for line in app.farewell.splitlines()))
     return code
