@@ -11,6 +11,7 @@ import argparse
 import os
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -227,8 +228,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # --help, --version (0) and usage errors (2)
         return int(exit_.code or 0)
-    if args.command is not None:  # the TUI has its own signal handling
-        signal.signal(signal.SIGTERM, _on_sigterm)
+    previous = None
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    if args.command is not None and in_main_thread:  # the TUI has its own signal handling
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         if args.command == "experiment":
             from wumpus_tui.cli_commands import run_experiment_command
@@ -256,6 +259,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as error:  # one clear line, never a traceback
         print(f"{PROG}: error: {_describe(error)}", file=sys.stderr)
         return 1
+    finally:
+        if previous is not None:  # an in-process caller (a test, a notebook) keeps its own
+            signal.signal(signal.SIGTERM, previous)
 
 
 def _describe(error: BaseException) -> str:

@@ -16,6 +16,7 @@ import os
 import queue
 import signal
 import sys
+import threading
 import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -50,8 +51,11 @@ def _init_worker(events: Any, stop: Any) -> None:
     its next job (or blocks on a queue nobody reads) after an interrupt.
     """
     global _worker_events, _worker_stop
+    # A group-wide SIGTERM (a supervisor stopping the job) is the parent's to handle too: it
+    # stops the workers through `stop`, and kills them after the grace period.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler (see the CLI)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    _die_with_parent()
     _worker_events, _worker_stop = events, stop
     os.environ["OMP_NUM_THREADS"] = "1"
     if "torch" in sys.modules:
@@ -98,6 +102,34 @@ def warm_up(settings: ExperimentSettings) -> None:
     base = settings.irl_settings or IRLSettings()
     tiny = replace(base, max_iterations=3, min_iterations=0)
     learn_reward(config, demos, seed=0, settings=tiny)
+
+
+def _die_with_parent() -> None:
+    """On Linux, have the kernel kill this worker if the parent dies (even by SIGKILL), so
+    a worker that ignores SIGINT and SIGTERM can never be orphaned. Elsewhere a no-op."""
+    if not sys.platform.startswith("linux"):
+        return
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        pr_set_pdeathsig = 1
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(pr_set_pdeathsig, signal.SIGKILL)
+
+
+@contextlib.contextmanager
+def _interrupts_held() -> Iterator[None]:
+    """Ignore SIGINT and SIGTERM while workers start: a child started now inherits "ignored"
+    (through exec too, under spawn) instead of dying mid-start with a traceback. An interrupt
+    in this short window is lost; the next one works."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in held.items():
+            signal.signal(sig, handler)
 
 
 def _context() -> Any:
@@ -186,13 +218,17 @@ def run_in_processes(
     On any exception here (Ctrl+C, SIGTERM turned into one by the CLI, a failed job) the
     workers are stopped before it propagates, and none is left behind.
     """
-    warm_up(settings)
     context = _context()
+    if context.get_start_method() == "fork":  # only forked children inherit a warm interpreter
+        warm_up(settings)
     events, stop = context.SimpleQueue(), context.Event()
     results: Results = {}
+    futures: dict[Any, tuple[float, int]] = {}
     with _pool(workers, events, stop) as pool:
-        futures = {pool.submit(_run_job, settings, slip, seed): (slip, seed) for slip, seed in jobs}
         try:
+            with _interrupts_held():  # the first submit starts the workers
+                for slip, seed in jobs:
+                    futures[pool.submit(_run_job, settings, slip, seed)] = (slip, seed)
             _collect(futures, results, events, progress)
         except BaseException:
             _stop_workers(pool, futures, events, stop)

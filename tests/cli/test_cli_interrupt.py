@@ -38,6 +38,7 @@ def _group_alive(pgid: int) -> bool:
     [
         (signal.SIGINT, True, 130, "interrupted"),  # Ctrl+C: the terminal signals the group
         (signal.SIGTERM, False, 143, "terminated"),  # `kill PID`: the main process only
+        (signal.SIGTERM, True, 143, "terminated"),  # a supervisor stopping the whole group
     ],
 )
 def test_interrupt_stops_every_worker_promptly(

@@ -48,3 +48,15 @@ async def test_type_ahead_after_enter_goes_to_the_next_question(sessions_dir: Pa
             await pilot.pause()
         values = [field.value for field in app.screen.query(Input)]
         assert values[:3] == ["yes", "a bit", "no"], values
+
+
+async def test_enter_outside_an_answer_never_finishes_the_interview(sessions_dir: Path) -> None:
+    saved_session(sessions_dir, rounds=1)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter", "f", "6", *"yes", "shift+tab")  # off the answers
+        assert not isinstance(app.screen.focused, Input)
+        await pilot.press("enter")
+        assert isinstance(app.screen, InterviewScreen)
+        assert app.screen.focused is app.screen.query_one("#answer-understood")
+        assert app.session.interview is None or app.session.interview.completed_at is None

@@ -86,7 +86,12 @@ class InterviewScreen(Screen[None]):
         keys = [key for key, _ in INTERVIEW_QUESTIONS]
         focused = self.focused
         current = (focused.id or "").removeprefix("answer-") if focused is not None else ""
-        index = keys.index(current) if current in keys else len(keys) - 1
+        if not isinstance(focused, Input) or current not in keys:
+            # Not in an answer (the list itself has the focus): Enter must never finish
+            # the interview from here; it goes back into the first answer.
+            self.set_focus(self.query_one(f"#answer-{keys[0]}", Input))
+            return
+        index = keys.index(current)
         if index + 1 < len(keys):
             self.set_focus(self.query_one(f"#answer-{keys[index + 1]}", Input))
         else:
@@ -95,7 +100,10 @@ class InterviewScreen(Screen[None]):
     def action_save_answers(self) -> None:
         """Store the answers in the session, save, and show the final results."""
         app = self.app
+        before = app.session.interview
         app.session.interview = Interview(answers=self.answers(), completed_at=app.clock())
-        app.save()
+        if not app.save():  # the error is on screen; stay here with every answer typed
+            app.session.interview = before
+            return
         app.notify("Thank you! Your answers are saved.", title="Interview")
         app.show_phase()
