@@ -295,9 +295,10 @@ def run_sessions_command(args: argparse.Namespace) -> int:
         return 0
     print(f"Sessions in {printable(str(store.folder))}:")
     for entry in entries:
-        # The file's stem always opens it (--session, consistency); the id only when the
-        # file is named after it. Two lines each, so 80 columns never cut a status.
-        handle = printable(entry.path.stem if entry.path.suffix == ".json" else entry.path.name)
+        # What opens the file (--session, consistency): its stem when that is a valid id
+        # (the id inside only when the file is named after it), else its full path. Two
+        # lines each, so 80 columns never cut a status.
+        handle = printable(_handle(entry.path))
         if entry.ok and entry.status is not None:
             print(f"  {handle}  ({printable(entry.name)})")
             print(_indented(entry.status.describe()))
@@ -305,6 +306,18 @@ def run_sessions_command(args: argparse.Namespace) -> int:
             print(f"  {printable(entry.path.name)}")
             print(_indented(f"unreadable: {entry.error}"))
     return 0
+
+
+def _handle(path: Path) -> str:
+    """The shortest reference `SessionStore.resolve` turns back into `path`."""
+    from engine.session import SessionError
+    from engine.session.ids import check_session_id
+
+    try:
+        check_session_id(path.stem)
+    except SessionError:
+        return str(path)
+    return path.stem
 
 
 def _indented(text: str) -> str:

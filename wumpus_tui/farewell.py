@@ -6,9 +6,17 @@ should not have to guess whether the work was kept, or that a game in progress w
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
+from textual.screen import ModalScreen
+
 from engine.session import Session, session_status
+
+
+def session_screen(stack: Sequence[Any]) -> Any:
+    """The screen the user works on, under any dialog or help opened above it."""
+    return next((screen for screen in reversed(stack) if not isinstance(screen, ModalScreen)), None)
 
 
 def farewell_text(session: Session | None, screen: Any) -> str | None:

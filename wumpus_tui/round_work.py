@@ -323,9 +323,9 @@ class RoundWork:
         self._quitting = True
         error = await self.save_for_exit()
         if error is None:
-            from wumpus_tui.farewell import farewell_text
+            from wumpus_tui.farewell import farewell_text, session_screen
 
-            self.farewell = farewell_text(self.session, self.screen)
+            self.farewell = farewell_text(self.session, session_screen(self.screen_stack))
             self.close_session()
             self.exit(0)
             return

@@ -93,7 +93,10 @@ def is_mixed(item: FeatureSummary, total: float) -> bool:
     """Negligible for want of a clear direction, not of weight: the reward depends on the
     feature a good deal, rising in some states and falling in others (DESIGN §7)."""
     return (
-        item.effect == "negligible" and total > 0 and item.mean_abs / total >= MIN_IMPORTANCE_SHARE
+        item.effect == "negligible"
+        and item.direction is not None  # undefined: the feature did not vary, not mixed
+        and total > 0
+        and item.mean_abs / total >= MIN_IMPORTANCE_SHARE
     )
 
 
@@ -112,6 +115,8 @@ def _reading(item: FeatureSummary, intent: Effect | None, total: float) -> str:
                 "the agent's reward depends on this, but in no clear direction yet: it "
                 "rises in some places and falls in others."
             )
+        elif item.direction is None and total > 0 and item.mean_abs / total >= MIN_IMPORTANCE_SHARE:
+            text = "the games visit too few different values of this to tell which way it works."
         else:
             text = "the agent hardly pays attention to this."
         if item.name in _WANTED:

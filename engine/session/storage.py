@@ -93,6 +93,12 @@ class Storage:
         """Last modification time of `path`, seconds since the epoch."""
         return path.stat().st_mtime
 
+    def signature(self, path: Path) -> tuple[int, int, int]:
+        """(mtime in ns, size, inode): what changes when a file is saved again, even on a
+        filesystem whose clock ticks in seconds (an atomic save makes a new inode)."""
+        info = path.stat()
+        return info.st_mtime_ns, info.st_size, info.st_ino
+
 
 def temporary_path(target: Path) -> Path:
     """The hidden temporary file next to `target`: `.<id>.json.tmp` (never matched by *.json)."""

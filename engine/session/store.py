@@ -104,7 +104,7 @@ class SessionStore:
         self._origins: dict[str, Path] = {}
         self._trusted: set[Path] = set()
         self._save_lock = threading.Lock()
-        self._listed: dict[str, tuple[float, SessionEntry]] = {}
+        self._listed: dict[str, tuple[tuple[int, int, int], SessionEntry]] = {}
 
     # -- paths -------------------------------------------------------------------------------
 
@@ -304,11 +304,12 @@ class SessionStore:
 
         Hidden files (the temporary `.<id>.json.tmp`) and lock files are skipped, and one bad
         file never stops the listing. A file unchanged since this store last listed it (same
-        modification time) is not decoded again: the home screen lists the folder every time
-        the user comes back to it, and a study's folder holds hundreds of sessions.
+        modification time, size and inode: `Storage.signature`) is not decoded again: the
+        home screen lists the folder every time the user comes back to it, and a study's
+        folder holds hundreds of sessions.
         """
         entries: list[SessionEntry] = []
-        listed: dict[str, tuple[float, SessionEntry]] = {}
+        listed: dict[str, tuple[tuple[int, int, int], SessionEntry]] = {}
         for name in self.storage.list_names(self.folder):
             if name.startswith(".") or not name.endswith(".json"):
                 continue
@@ -317,13 +318,17 @@ class SessionStore:
                 modified = self.storage.mtime(path)
             except OSError:
                 modified = 0.0
+            try:
+                signature = self.storage.signature(path)
+            except OSError:
+                signature = None
             cached = self._listed.get(name)
-            if cached is not None and modified and cached[0] == modified:
+            if cached is not None and signature is not None and cached[0] == signature:
                 entry, keep = cached[1], True
             else:
                 entry, keep = self._entry(path, name, modified)
-            if keep:
-                listed[name] = (modified, entry)
+            if keep and signature is not None:
+                listed[name] = (signature, entry)
             entries.append(entry)
         self._listed = listed
         entries.sort(key=lambda entry: (-entry.modified, entry.path.name))

@@ -152,6 +152,13 @@ def test_sessions_lists_examples_and_names_a_corrupt_file(
     assert main(["consistency", "copy", "--runs", "2", "--sessions-dir", str(tmp_path)]) == 0
     capsys.readouterr()
     (tmp_path / "copy.json").unlink()
+    odd = tmp_path / "alice.v2.json"  # a stem that is no session id: listed by its path
+    shutil.copy(tmp_path / "example-two-rounds.json", odd)
+    assert main(["sessions", "--sessions-dir", str(tmp_path)]) == 0
+    assert f"  {odd}  (" in capsys.readouterr().out
+    assert main(["consistency", str(odd), "--runs", "2"]) == 0
+    capsys.readouterr()
+    odd.unlink()
     assert main(["--sessions-dir", str(tmp_path), "sessions", "--json"]) == 0
     listing = json.loads(capsys.readouterr().out)["sessions"]
     assert {e["file"] for e in listing} == {"example-two-rounds.json", "broken.json"}

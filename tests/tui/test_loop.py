@@ -67,7 +67,7 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
             await play_one(pilot, app)
         await pilot.press("space", "down")  # an unfinished game is not a demonstration
         app.session.name = "Renamed before q"  # in memory only: just q's save writes it
-        await pilot.press("q")
+        await pilot.press("f1", "ctrl+q")  # quit from the help above the game
     assert app.return_code == 0
     assert app.farewell == (
         'Saved "Renamed before q": Demonstration 4 of 15. The game you had started was not '

@@ -27,17 +27,20 @@ def test_directions_in_words_most_important_first() -> None:
             _item("distance_to_hole", 3.0, "negligible", 0.1),  # big but no clear sign
             _item("distance_to_monster", 0.1, "negligible", 0.8),  # clear sign, too small
             _item("agent_location", 1.5, "rises", 0.5),
+            _item("monster_location", 0.9, "negligible", None),  # did not vary: no sign
         ]
     )
     assert [row.split()[0:2] for row in rows] == [
         ["to", "hole"],
         ["agent", "cell"],
         ["to", "goal"],
+        ["monster", "cell"],
         ["to", "monster"],
     ]
-    assert rows[0].endswith("· mixed") and "54%" in rows[0]
+    assert rows[3].endswith("· unclear")
+    assert rows[0].endswith("· mixed") and "46%" in rows[0]
     assert rows[1].endswith("↑ rises") and rows[2].endswith("↓ falls")
-    assert rows[3].endswith("· weak")
+    assert rows[4].endswith("· weak")
 
 
 def test_bar_lengths_in_eighths() -> None:

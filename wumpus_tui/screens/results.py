@@ -107,7 +107,7 @@ class ResultsScreen(Screen[None]):
                     yield Static(
                         "rises / falls: how the reward changes as the value grows "
                         "(for a distance, falls = drawn toward it); mixed: no clear "
-                        "direction; weak: hardly counts",
+                        "direction; weak: hardly counts; unclear: too few values seen",
                         classes="chart-note",
                     )
                 yield Static("Rounds so far", classes="section")

@@ -36,6 +36,8 @@ def effect_word(item: FeatureSummary, share: float) -> str:
     """The effect column: a direction, or why there is none (mixed signs, or too weak)."""
     if item.effect == "negligible" and share < MIN_IMPORTANCE_SHARE:
         return WEAK_WORD
+    if item.effect == "negligible" and item.direction is None:
+        return "· unclear"  # the feature did not vary over the visited states
     return EFFECT_WORDS.get(item.effect, item.effect)
 
 

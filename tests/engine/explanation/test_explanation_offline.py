@@ -93,7 +93,12 @@ def test_offline_never_contradicts_the_numbers(context: ExplanationContext) -> N
         if item.effect == "negligible":
             total = sum(other.mean_abs for other in context.summary)
             share = item.mean_abs / total if total else 0.0
-            wanted = "in no clear direction" if share >= 0.05 else "hardly pays attention"
+            if share < 0.05:
+                wanted = "hardly pays attention"
+            elif item.direction is None:
+                wanted = "too few different values"
+            else:
+                wanted = "in no clear direction"
             assert wanted in line
         elif name.startswith("distance"):
             assert ("drawn toward" in line) == (item.effect == "falls")

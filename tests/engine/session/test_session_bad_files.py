@@ -177,3 +177,22 @@ def test_listing_decodes_only_files_changed_since_the_last_listing(tmp_path: Pat
     assert "Permission denied" in denied["s0-000001.json"].error
     storage.denied.clear()  # fixed without touching the file: read again, not cached as bad
     assert {e.path.name: e.ok for e in store.list()}["s0-000001.json"]
+
+
+class _CoarseClock(Storage):
+    """A filesystem whose timestamps tick in whole seconds (FAT, HFS+, many network mounts)."""
+
+    def mtime(self, path: Path) -> float:
+        return float(int(path.stat().st_mtime))
+
+    def signature(self, path: Path) -> tuple[int, int, int]:
+        info = path.stat()
+        return info.st_mtime_ns // 10**9 * 10**9, info.st_size, info.st_ino
+
+
+def test_a_save_within_the_same_clock_tick_is_still_seen(tmp_path: Path) -> None:
+    store = SessionStore(tmp_path, storage=_CoarseClock())
+    store.save(make_session(3, session_id="s0-000001"))
+    assert store.list()[0].status.demonstrations_given == 3
+    store.save(make_session(7, session_id="s0-000001"))  # same second, most likely
+    assert store.list()[0].status.demonstrations_given == 7
