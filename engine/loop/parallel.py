@@ -139,11 +139,11 @@ def _context() -> Any:
 
 
 @contextlib.contextmanager
-def _pool(workers: int, events: Any, stop: Any) -> Iterator[ProcessPoolExecutor]:
+def _pool(workers: int, context: Any, events: Any, stop: Any) -> Iterator[ProcessPoolExecutor]:
     """A process pool whose workers report to `events` and stop when `stop` is set."""
     pool = ProcessPoolExecutor(
         max_workers=workers,
-        mp_context=_context(),
+        mp_context=context,
         initializer=_init_worker,
         initargs=(events, stop),
     )
@@ -155,7 +155,7 @@ def _pool(workers: int, events: Any, stop: Any) -> Iterator[ProcessPoolExecutor]
 
 def _collect(
     futures: dict[Any, tuple[float, int]],
-    results: dict[tuple[float, int], tuple[list, Session]],
+    results: Results,
     events: Any,
     progress: ProgressCallback | None,
 ) -> None:
@@ -224,7 +224,7 @@ def run_in_processes(
     events, stop = context.SimpleQueue(), context.Event()
     results: Results = {}
     futures: dict[Any, tuple[float, int]] = {}
-    with _pool(workers, events, stop) as pool:
+    with _pool(workers, context, events, stop) as pool:
         try:
             with _interrupts_held():  # the first submit starts the workers
                 for slip, seed in jobs:
