@@ -134,6 +134,9 @@ def slow_saver(seconds: float, record: dict[str, Any]) -> Callable[..., Any]:
         copy = session.model_copy(deep=True)
         progress(ProgressInfo("train", 0.5, "Learning", 1.0))
         record["started"].set()
+        # The stage's time counts from the moment the test lets it go (just before q), so
+        # a slow machine cannot finish the round before the test has pressed anything.
+        record["go"].wait(30)
         time.sleep(seconds)
         fill_round(copy, session_status(copy).round)
         path = record["folder"] / f"{copy.id}.json"
@@ -153,7 +156,12 @@ def slow_saver(seconds: float, record: dict[str, Any]) -> Callable[..., Any]:
 
 def saver_record(folder: Path) -> dict[str, Any]:
     """What `slow_saver` reports to the test."""
-    return {"folder": folder, "started": threading.Event(), "finished": threading.Event()}
+    return {
+        "folder": folder,
+        "started": threading.Event(),
+        "go": threading.Event(),
+        "finished": threading.Event(),
+    }
 
 
 async def test_quit_waits_for_a_round_that_stops_soon(sessions_dir: Path) -> None:
@@ -164,6 +172,7 @@ async def test_quit_waits_for_a_round_that_stops_soon(sessions_dir: Path) -> Non
         await pilot.press("enter")  # resume: trains
         assert isinstance(app.screen, TrainingScreen)
         await wait_until(pilot, record["started"].is_set)
+        record["go"].set()
         await pilot.press("q")
     assert record["finished"].wait(5)
     assert record["locked"], "the round saved after the lock was released"
@@ -178,6 +187,7 @@ async def test_a_round_still_saving_after_quit_is_shut_out(sessions_dir: Path) -
         await pilot.press("enter")
         await wait_until(pilot, record["started"].is_set)
         started = time.monotonic()
+        record["go"].set()
         await pilot.press("q")
         assert time.monotonic() - started < 2.8  # it waited ~2 s, not for the whole stage
     assert record["finished"].wait(5)
