@@ -336,7 +336,7 @@ class SessionStore:
 
     def _entry(self, path: Path, name: str, modified: float) -> tuple[SessionEntry, bool]:
         """The listing entry of one file, and whether it may be reused while the file's
-        modification time stays the same (not when reading failed: a permission can be
+        `Storage.signature` stays the same (not when reading failed: a permission can be
         fixed without touching the file)."""
         try:
             session = decode_session(self.storage.read_bytes(path), path)
