@@ -8,6 +8,7 @@ background average, not whether reward rises or falls as the feature grows.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
@@ -86,6 +87,23 @@ def classify_effect(direction: float | None, mean_abs: float, total_mean_abs: fl
     if total_mean_abs <= 0.0 or mean_abs / total_mean_abs < MIN_IMPORTANCE_SHARE:
         return "negligible"
     return "rises" if direction > 0 else "falls"
+
+
+NegligibleReason = Literal["weak", "unclear", "mixed"]
+"""Why a feature is `negligible`: too little importance; no direction because the feature did
+not vary over the visited states (rho undefined); or its reward rises and falls (|rho| small)."""
+
+
+def negligible_reason(
+    direction: float | None, mean_abs: float, total_mean_abs: float
+) -> NegligibleReason:
+    """Why a `negligible` feature is so, for the explanation and the chart to say alike.
+
+    Importance is checked first: a feature that hardly counts is `weak` whatever its sign.
+    """
+    if total_mean_abs <= 0.0 or mean_abs / total_mean_abs < MIN_IMPORTANCE_SHARE:
+        return "weak"
+    return "unclear" if direction is None else "mixed"
 
 
 def summarise(

@@ -6,7 +6,7 @@ contradict the computed directions (DESIGN §7) and only ever advise playing wel
 
 from __future__ import annotations
 
-from engine.attribution.summary import MIN_IMPORTANCE_SHARE
+from engine.attribution.summary import NegligibleReason, negligible_reason
 from engine.attribution.types import Effect, FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.base import ShouldStop, raise_if_stopped
@@ -89,15 +89,19 @@ def _share(item: FeatureSummary, total: float) -> str:
     return f"{item.mean_abs / total:.0%}" if total > 0 else "0%"
 
 
-def is_mixed(item: FeatureSummary, total: float) -> bool:
-    """Negligible for want of a clear direction, not of weight: the reward depends on the
-    feature a good deal, rising in some states and falling in others (DESIGN §7)."""
-    return (
-        item.effect == "negligible"
-        and item.direction is not None  # undefined: the feature did not vary, not mixed
-        and total > 0
-        and item.mean_abs / total >= MIN_IMPORTANCE_SHARE
-    )
+_NEGLIGIBLE_READINGS: dict[NegligibleReason, str] = {
+    "mixed": (
+        "the agent's reward depends on this, but in no clear direction yet: it rises in some "
+        "places and falls in others."
+    ),
+    "unclear": "the games visit too few different values of this to tell which way it works.",
+    "weak": "the agent hardly pays attention to this.",
+}
+
+
+def _why_negligible(item: FeatureSummary, total: float) -> NegligibleReason:
+    """Why a negligible feature is so (`engine.attribution.summary.negligible_reason`)."""
+    return negligible_reason(item.direction, item.mean_abs, total)
 
 
 def _rho(item: FeatureSummary) -> str:
@@ -110,15 +114,7 @@ def _reading(item: FeatureSummary, intent: Effect | None, total: float) -> str:
     numbers = f"(rho {_rho(item)}, {_share(item, total)} of the importance)"
     head = f"- **{_title(item.name)}** {numbers}: "
     if item.effect == "negligible":
-        if is_mixed(item, total):
-            text = (
-                "the agent's reward depends on this, but in no clear direction yet: it "
-                "rises in some places and falls in others."
-            )
-        elif item.direction is None and total > 0 and item.mean_abs / total >= MIN_IMPORTANCE_SHARE:
-            text = "the games visit too few different values of this to tell which way it works."
-        else:
-            text = "the agent hardly pays attention to this."
+        text = _NEGLIGIBLE_READINGS[_why_negligible(item, total)]
         if item.name in _WANTED:
             text += f" That is a gap: {_WANTED[item.name]}."
         return head + text
@@ -216,7 +212,7 @@ def offline_recommendations(
             thing = OBJECT_OF.get(item.name, item.name.replace("_", " "))
             why = (
                 f"its reward changes with {thing}, but in no clear direction yet"
-                if is_mixed(item, total)
+                if _why_negligible(item, total) == "mixed"
                 else f"it hardly takes {thing} into account yet"
             )
             advice = f"{advice} (The agent needs this: {why}.)"

@@ -89,13 +89,10 @@ class Storage:
         """Create `folder` and its parents (mode 0700) if they are missing."""
         folder.mkdir(mode=0o700, parents=True, exist_ok=True)
 
-    def mtime(self, path: Path) -> float:
-        """Last modification time of `path`, seconds since the epoch."""
-        return path.stat().st_mtime
-
     def signature(self, path: Path) -> tuple[int, int, int]:
-        """(mtime in ns, size, inode): what changes when a file is saved again, even on a
-        filesystem whose clock ticks in seconds (an atomic save makes a new inode)."""
+        """(modification time in ns, size, inode): what changes when a file is saved again,
+        even on a filesystem whose clock ticks in seconds (an atomic save makes a new inode).
+        One stat gives the listing both its order and its cache key."""
         info = path.stat()
         return info.st_mtime_ns, info.st_size, info.st_ino
 

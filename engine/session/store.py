@@ -315,13 +315,10 @@ class SessionStore:
                 continue
             path = self.folder / name
             try:
-                modified = self.storage.mtime(path)
-            except OSError:
-                modified = 0.0
-            try:
-                signature = self.storage.signature(path)
+                signature: tuple[int, int, int] | None = self.storage.signature(path)
             except OSError:
                 signature = None
+            modified = signature[0] / 1e9 if signature is not None else 0.0
             cached = self._listed.get(name)
             if cached is not None and signature is not None and cached[0] == signature:
                 entry, keep = cached[1], True

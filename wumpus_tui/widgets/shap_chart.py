@@ -12,7 +12,7 @@ from rich.table import Table
 from rich.text import Text
 from textual.widgets import Static
 
-from engine.attribution.summary import MIN_IMPORTANCE_SHARE
+from engine.attribution.summary import negligible_reason
 from engine.attribution.types import FeatureSummary
 
 FEATURE_LABELS = {
@@ -24,20 +24,19 @@ FEATURE_LABELS = {
 }
 """Short names for narrow terminals; the explanation uses the full descriptions."""
 
-EFFECT_WORDS = {"rises": "↑ rises", "falls": "↓ falls", "negligible": "· mixed"}
-"""How the reward changes as the feature grows, in a word (with an arrow that repeats it).
-`negligible` reads "mixed" (no clear direction) unless the feature barely counts at all."""
+EFFECT_WORDS = {"rises": "↑ rises", "falls": "↓ falls"}
+"""How the reward changes as the feature grows, in a word (with an arrow that repeats it)."""
 
-WEAK_WORD = "· weak"
-"""A negligible feature under DESIGN §7's share of the importance: too small to matter."""
+NEGLIGIBLE_WORDS = {"mixed": "· mixed", "unclear": "· unclear", "weak": "· weak"}
+"""Why a negligible feature has no direction: its reward rises and falls (mixed), it did not
+vary over the visited states (unclear), or it hardly counts (weak); the explanation says the
+same (`engine.attribution.summary.negligible_reason`)."""
 
 
-def effect_word(item: FeatureSummary, share: float) -> str:
-    """The effect column: a direction, or why there is none (mixed signs, or too weak)."""
-    if item.effect == "negligible" and share < MIN_IMPORTANCE_SHARE:
-        return WEAK_WORD
-    if item.effect == "negligible" and item.direction is None:
-        return "· unclear"  # the feature did not vary over the visited states
+def effect_word(item: FeatureSummary, total: float) -> str:
+    """The effect column: a direction, or why there is none."""
+    if item.effect == "negligible":
+        return NEGLIGIBLE_WORDS[negligible_reason(item.direction, item.mean_abs, total)]
     return EFFECT_WORDS.get(item.effect, item.effect)
 
 
@@ -66,7 +65,7 @@ def shap_table(summary: Sequence[FeatureSummary]) -> Table:
         table.add_row(
             FEATURE_LABELS.get(item.name, item.name),
             Text(f"{bar(item.mean_abs / biggest)} {share:4.0%}", style=style),
-            Text(effect_word(item, share), style=style),
+            Text(effect_word(item, total), style=style),
         )
     return table
 

@@ -15,7 +15,7 @@ from engine.attribution import (
     weighted_rank_correlation,
     weighted_ranks,
 )
-from engine.attribution.summary import summarise
+from engine.attribution.summary import negligible_reason, summarise
 
 # x has a tie at 2 (weights 2 and 1); y has a weight-2 row. Expanded (row i repeated w_i
 # times): x = 1 2 2 2 3, y = 10 30 30 20 40.
@@ -81,6 +81,23 @@ def test_effect_thresholds_at_their_boundaries(
     direction: float | None, mean_abs: float, total: float, effect: str
 ) -> None:
     assert classify_effect(direction, mean_abs, total) == effect
+
+
+@pytest.mark.parametrize(
+    ("direction", "mean_abs", "total", "reason"),
+    [
+        (0.1, 10.0, 20.0, "mixed"),  # counts a lot, no clear sign
+        (None, 10.0, 20.0, "unclear"),  # counts a lot, the feature did not vary
+        (0.9, 0.999, 20.0, "weak"),  # a clear sign, but hardly counts
+        (None, 0.5, 20.0, "weak"),
+        (0.9, 0.0, 0.0, "weak"),
+    ],
+)
+def test_why_a_negligible_feature_is_negligible(
+    direction: float | None, mean_abs: float, total: float, reason: str
+) -> None:
+    assert classify_effect(direction, mean_abs, total) == "negligible"
+    assert negligible_reason(direction, mean_abs, total) == reason
 
 
 def test_summary_statistics_are_visit_weighted() -> None:

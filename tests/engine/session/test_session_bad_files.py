@@ -182,9 +182,6 @@ def test_listing_decodes_only_files_changed_since_the_last_listing(tmp_path: Pat
 class _CoarseClock(Storage):
     """A filesystem whose timestamps tick in whole seconds (FAT, HFS+, many network mounts)."""
 
-    def mtime(self, path: Path) -> float:
-        return float(int(path.stat().st_mtime))
-
     def signature(self, path: Path) -> tuple[int, int, int]:
         info = path.stat()
         return info.st_mtime_ns // 10**9 * 10**9, info.st_size, info.st_ino
