@@ -51,6 +51,11 @@ class Demonstration(BaseModel):
     return_: float = Field(alias="return", description="sum of the steps' rewards")
     source: DemonstrationSource = "human"
     created_at: str | None = Field(default=None, description="ISO 8601 time it was finished")
+    excluded: bool = Field(
+        default=False,
+        description="the demonstrator excluded this game from learning: it is kept in the "
+        "file but never drawn into a training set and weighs 0 (DESIGN §9)",
+    )
 
     @property
     def length(self) -> int:

@@ -129,13 +129,36 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument(
         "--condition",
         choices=CONDITIONS,
-        default="explained",
-        help="study condition (default: explained)",
+        nargs="+",
+        default=["explained"],
+        help="study condition (default: explained); several (e.g. explained none) run on the "
+        "same seeds and print their paired difference",
+    )
+    exp.add_argument(
+        "--learner",
+        choices=("people", "paper"),
+        default="people",
+        help="reward learner: people (time never pays, weighted games; default) or paper "
+        "(the paper's: equal weights, reward free in sign)",
+    )
+    exp.add_argument(
+        "--failure-weight",
+        type=float,
+        default=0.3,
+        metavar="W",
+        help="weight of a game that did not reach the goal (learner people; default 0.3)",
+    )
+    exp.add_argument(
+        "--recency-weight",
+        type=float,
+        default=3.0,
+        metavar="W",
+        help="weight of a corrective round's own new games (learner people; default 3)",
     )
     exp.add_argument(
         "--json",
         action="store_true",
-        help='print one JSON object {"rows": [...], "seconds": total}',
+        help='print one JSON object {"rows": [...], "seconds": total, "version": V}',
     )
     exp.add_argument(
         "--plots",

@@ -12,6 +12,7 @@ import math
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -104,9 +105,13 @@ def _fallback_note(sessions: Any, explainer: str) -> str | None:
 
 
 def run_experiment_command(args: argparse.Namespace) -> int:
-    """`wumpus-tui experiment`: run, then print Table 1 (or JSON); plots and files on request."""
+    """`wumpus-tui experiment`: run, then print Table 1 (or JSON); plots and files on request.
+
+    Several `--condition`s run one after another on the same seeds, each printed as its own
+    table, then the paired difference of the first and each other one with its interval.
+    """
     from engine.loop.experiment import ExperimentSettings, run_experiment
-    from engine.loop.report import format_table, write_violin_plots
+    from engine.loop.report import format_comparison, format_table, write_violin_plots
 
     if args.rounds < 0:
         raise UsageError(f"--rounds must be 0 or more, got {args.rounds}")
@@ -121,50 +126,71 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         raise UsageError(f"--slip levels must be between 0 and 1, got {args.slip}")
     if any(seed < 0 for seed in [args.seed, *(args.seeds or ())]):
         raise UsageError("seeds must be whole numbers 0 or more")
+    for flag, weight in (
+        ("--failure-weight", args.failure_weight),
+        ("--recency-weight", args.recency_weight),
+    ):
+        if not (0.0 <= weight <= 1000.0):
+            raise UsageError(f"{flag} must be a number from 0 to 1000, got {weight}")
+    conditions = tuple(dict.fromkeys(args.condition))
     sessions_dir = getattr(args, "sessions_dir", None)
     for flag, folder in (("--plots", args.plots), ("--sessions-dir", sessions_dir)):
         _writable_folder(flag, folder)  # before the run: a long run must not end in a typo
-    explainer = _usable_explainer(args.explainer, args.condition)
+    explained = "explained" in conditions
+    explainer = _usable_explainer(args.explainer, "explained" if explained else "none")
     seeds = tuple(dict.fromkeys(args.seeds)) if args.seeds else (args.seed,)
-    settings = ExperimentSettings(
+    base = ExperimentSettings(
         slips=tuple(dict.fromkeys(args.slip)),
         rounds=args.rounds,
         seeds=seeds,
         episodes=args.episodes,
-        condition=args.condition,
         explainer=explainer.explainer,
         exact_evaluation=args.exact,
-        sessions_dir=getattr(args, "sessions_dir", None),
+        sessions_dir=sessions_dir,
         workers=args.workers,
         sampling=args.sampling,
+        learner=args.learner,
+        failure_weight=args.failure_weight,
+        recency_weight=args.recency_weight,
     )
     started = time.perf_counter()
-    progress = StderrProgress(len(settings.slips) * len(seeds) * (args.rounds + 1))
+    per_run = len(base.slips) * len(seeds) * (args.rounds + 1)
+    progress = StderrProgress(per_run * len(conditions))
+    results = []
     try:
-        result = run_experiment(settings, progress)
+        for condition in conditions:
+            results.append(run_experiment(replace(base, condition=condition), progress))
     finally:
         progress.close()
     seconds = time.perf_counter() - started
-    note = _fallback_note(result.sessions, explainer.explainer)
+    sessions = [s for result in results for s in result.sessions]
+    rows = [row for result in results for row in result.rows]
+    note = _fallback_note(sessions, explainer.explainer)
     if note is not None:
         print(f"wumpus-tui: warning: {note}", file=sys.stderr)
     if args.json:
-        rows = [{k: _json_safe(v) for k, v in row.items()} for row in result.rows]
-        print(json.dumps({"rows": rows, "seconds": seconds}, allow_nan=False))
+        safe = [{k: _json_safe(v) for k, v in row.items()} for row in rows]
+        out = {"rows": safe, "seconds": seconds, "version": _package_version()}
+        print(json.dumps(out, allow_nan=False))
     else:
         games = "exact evaluation" if args.exact else f"{args.episodes} episodes"
-        used = explainer.explainer if args.condition == "explained" else "none"
         fallback = " (with offline fallbacks)" if note else ""
-        title = (
-            f"Corrective loop: condition {args.condition}, explainer {used}{fallback}, "
-            f"{args.sampling} draw, naive start, {games}, {seconds:.1f} s"
-        )
-        print(format_table(result.rows, title=title))
-        if settings.sessions_dir is not None:
-            print(f"\nSession files in {settings.sessions_dir}")
+        tables = []
+        for condition, result in zip(conditions, results, strict=True):
+            used = explainer.explainer if condition == "explained" else "none"
+            title = (
+                f"Corrective loop: condition {condition}, explainer {used}{fallback}, learner "
+                f"{args.learner}, {args.sampling} draw, naive start, {games}, "
+                f"{result.seconds:.1f} s"
+            )
+            tables.append(format_table(result.rows, title=title))
+        tables += [format_comparison(rows, conditions[0], other) for other in conditions[1:]]
+        print("\n\n".join(tables))
+        if sessions_dir is not None:
+            print(f"\nSession files in {sessions_dir}")
     if args.plots is not None:  # after the results: a plot failure must not hide them
         try:
-            for path in write_violin_plots(result.sessions, args.plots):
+            for path in write_violin_plots(sessions, args.plots):
                 print(f"wrote {path}", file=sys.stderr)
         except OSError as error:
             reason = error.strerror or str(error)
@@ -175,6 +201,13 @@ def run_experiment_command(args: argparse.Namespace) -> int:
             )
             return 1
     return 0
+
+
+def _package_version() -> str:
+    """The program's version, for result files that describe themselves."""
+    from wumpus_tui.cli import _version
+
+    return _version()
 
 
 def _writable_folder(flag: str, folder: Path | None) -> None:

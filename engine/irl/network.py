@@ -7,11 +7,12 @@ function without torch, from any thread, and pickles — what SHAP and sessions 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from engine.irl.reward_shape import RewardShape, terminal_rows
 
 if TYPE_CHECKING:
     import torch
@@ -36,28 +37,22 @@ def build_torch_network(hidden_size: int) -> torch.nn.Sequential:
     ).to(torch.float64)
 
 
-def bound_reward(raw: Any, reward_bound: float) -> Any:
-    """`R_max · tanh(raw)` for a bounded reward, else `raw` (torch or numpy input).
-
-    The network works in units of R_max, so the bound is reached with weights of order 1.
-    """
-    if not 0 < reward_bound < math.inf:
-        return raw
-    tanh = np.tanh if isinstance(raw, np.ndarray) else type(raw).tanh
-    return reward_bound * tanh(raw)
-
-
 @dataclass(frozen=True, eq=False)
 class RewardNetwork:
     """A trained reward network as numpy float64 weights, with its bound.
 
     Attributes:
         layers: `((W1, b1), (W2, b2), (W3, b3))` with `W[out, in]` as in torch's Linear.
-        reward_bound: R_max of the `tanh` bound (0 or inf: none).
+        shape: how the raw output becomes a reward (the bound, and whether time pays).
     """
 
     layers: tuple[tuple[np.ndarray, np.ndarray], ...]
-    reward_bound: float
+    shape: RewardShape
+
+    @property
+    def reward_bound(self) -> float:
+        """R_max of the `tanh` bound (0 or inf: none)."""
+        return self.shape.bound
 
     def __call__(self, features: np.ndarray) -> np.ndarray:
         """The reward `(n,)` of feature rows `(n, 5)`, in float64."""
@@ -68,11 +63,13 @@ class RewardNetwork:
             x = x @ weight.T + bias
             if i < len(self.layers) - 1:
                 x = np.maximum(x, 0.0)
-        return bound_reward(x[:, 0], self.reward_bound)
+        return self.shape(x[:, 0], terminal_rows(np.asarray(features)))
 
     @classmethod
-    def from_torch(cls, network: torch.nn.Sequential, reward_bound: float) -> RewardNetwork:
-        """Copy a `build_torch_network` network's weights out of torch."""
+    def from_torch(cls, network: torch.nn.Sequential, shape: RewardShape | float) -> RewardNetwork:
+        """Copy a `build_torch_network` network's weights out of torch.
+
+        `shape` may be a bare bound (the paper's `R · tanh` reward)."""
         linears = [m for m in network if hasattr(m, "weight")]
         layers = tuple(
             (
@@ -84,7 +81,7 @@ class RewardNetwork:
         for weight, bias in layers:
             weight.setflags(write=False)
             bias.setflags(write=False)
-        return cls(layers=layers, reward_bound=float(reward_bound))
+        return cls(layers=layers, shape=_as_shape(shape))
 
     def state_dict(self) -> dict[str, list]:
         """The weights as plain nested lists, keyed like torch's `state_dict` (JSON-ready)."""
@@ -95,7 +92,7 @@ class RewardNetwork:
         return state
 
     @classmethod
-    def from_state_dict(cls, state: dict[str, list], reward_bound: float) -> RewardNetwork:
+    def from_state_dict(cls, state: dict[str, list], shape: RewardShape | float) -> RewardNetwork:
         """Rebuild from `state_dict()` (e.g. one loaded from a session file)."""
         layers = []
         for i in range(len(state) // 2):
@@ -106,4 +103,8 @@ class RewardNetwork:
                     f"layer {i}: weight {weight.shape} and bias {bias.shape} do not fit"
                 )
             layers.append((weight, bias))
-        return cls(layers=tuple(layers), reward_bound=float(reward_bound))
+        return cls(layers=tuple(layers), shape=_as_shape(shape))
+
+
+def _as_shape(shape: RewardShape | float) -> RewardShape:
+    return shape if isinstance(shape, RewardShape) else RewardShape(bound=float(shape))

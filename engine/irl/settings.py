@@ -7,8 +7,10 @@ with (DESIGN §5) and a researcher can change one of them without touching the t
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
+
+from engine.irl.reward_shape import RewardShape
 
 
 @dataclass(frozen=True)
@@ -43,6 +45,11 @@ class IRLSettings:
             matrix (faster for small S); larger ones use the sparse CSR.
         progress_interval: the least number of seconds between progress callbacks (the last
             iteration is always reported).
+        time_never_pays: the `people` learner's reward (DESIGN §5): every ordinary state's
+            reward is `−ordinary_bound · sigmoid(net(x) − ordinary_offset)` < 0, terminal
+            states keep `reward_bound · tanh(net(x))`. Off: the paper's free-sign reward.
+        ordinary_bound: R_o, the most one ordinary step can cost.
+        ordinary_offset: c; an untrained network's step costs `R_o · sigmoid(−c)`.
     """
 
     hidden_size: int = 64
@@ -56,6 +63,15 @@ class IRLSettings:
     patience: int = 30
     dense_state_limit: int = 100
     progress_interval: float = 0.1
+    time_never_pays: bool = True
+    ordinary_bound: float = 10.0
+    ordinary_offset: float = 2.0
+
+    @classmethod
+    def paper(cls, **changes: Any) -> IRLSettings:
+        """The paper's learner as the first version shipped it: free-sign reward, and the
+        plateau stopping rule (the `paper` learner reproduces its figures bit for bit)."""
+        return replace(cls(time_never_pays=False), **changes)
 
     def __post_init__(self) -> None:
         for name in ("hidden_size", "max_iterations", "patience"):
@@ -68,10 +84,13 @@ class IRLSettings:
                 raise ValueError(f"{name} must be a whole number >= 0, got {value!r}")
         if not (math.isfinite(self.learning_rate) and self.learning_rate > 0):
             raise ValueError(f"learning_rate must be > 0, got {self.learning_rate!r}")
-        for name in ("weight_decay", "reward_spread", "tolerance", "progress_interval"):
+        names = ("weight_decay", "reward_spread", "tolerance", "progress_interval")
+        for name in (*names, "ordinary_bound"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+        if not math.isfinite(self.ordinary_offset):
+            raise ValueError(f"ordinary_offset must be finite, got {self.ordinary_offset!r}")
         if math.isnan(self.reward_bound) or self.reward_bound < 0:
             raise ValueError(
                 f"reward_bound must be >= 0 (0 or inf: unbounded), got {self.reward_bound!r}"
@@ -81,6 +100,16 @@ class IRLSettings:
     def bounded(self) -> bool:
         """Whether the reward goes through the `tanh` bound."""
         return 0 < self.reward_bound < math.inf
+
+    @property
+    def shape(self) -> RewardShape:
+        """How the network's raw output becomes the reward (`engine.irl.reward_shape`)."""
+        return RewardShape(
+            bound=self.reward_bound,
+            time_never_pays=self.time_never_pays,
+            ordinary_bound=self.ordinary_bound,
+            offset=self.ordinary_offset,
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """The settings as plain JSON-ready values (a session stores them)."""

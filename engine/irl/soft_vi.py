@@ -175,24 +175,34 @@ def demonstration_horizon(demonstrations: Sequence[Demonstration], max_steps: in
 
 
 def empirical_visitation(
-    *, state_sequences: Sequence[Sequence[int]], n_states: int, horizon: int
+    *,
+    state_sequences: Sequence[Sequence[int]],
+    n_states: int,
+    horizon: int,
+    weights: Sequence[float] | None = None,
 ) -> np.ndarray:
-    """Visit counts `c[s]` of the demonstrations, padded to the horizon, shape `(S,)`.
+    """Visit counts `c[s] = Σ_i w_i c_i[s]` of the demonstrations, padded to the horizon, `(S,)`.
 
     Each sequence holds the state indices s_0 ... s_L of one demonstration (L <= T steps);
     one that ends early continues in the absorbing state (index S − 1) until s_T, so each
-    demonstration contributes T + 1 visits and the counts sum to N · (T + 1). Divide by N
-    for the empirical visitation that `expected_visitation` is compared with.
+    demonstration contributes T + 1 visits (times its weight) and the counts sum to
+    W · (T + 1) with W = Σ_i w_i (N when `weights` is None: all 1). Divide by W for the
+    empirical visitation that `expected_visitation` is compared with.
     """
+    if weights is not None and len(weights) != len(state_sequences):
+        raise ValueError(
+            f"{len(weights)} weights for {len(state_sequences)} demonstrations: give one each"
+        )
     counts = np.zeros(n_states)
-    for states in state_sequences:
+    for i, states in enumerate(state_sequences):
         states = np.asarray(states, dtype=np.int64)
         if len(states) > horizon + 1:
             raise ValueError(
                 f"a demonstration visits {len(states)} states but the horizon allows {horizon + 1}"
             )
-        np.add.at(counts, states, 1.0)
-        counts[n_states - 1] += horizon + 1 - len(states)
+        weight = 1.0 if weights is None else float(weights[i])
+        np.add.at(counts, states, weight)
+        counts[n_states - 1] += weight * (horizon + 1 - len(states))
     return counts
 
 
@@ -200,16 +210,19 @@ def dual_objective(
     *,
     reward: np.ndarray,
     counts: np.ndarray,
-    n_demonstrations: int,
+    n_demonstrations: float,
     values: SoftValues,
     start_distribution: np.ndarray,
 ) -> float:
     """The maximum-causal-entropy dual `g(r) = Σ_demos Σ_t r(s_t) − N · Σ_s p0(s) V_0(s)`.
 
+    With weighted demonstrations each demonstration's terms count `w_i` times and N is
+    W = Σ_i w_i.
+
     Args:
         reward: `r[s]`, shape `(S,)`.
-        counts: `(S,)` padded visit counts from `empirical_visitation` (sum N · (T + 1)).
-        n_demonstrations: N.
+        counts: `(S,)` padded visit counts from `empirical_visitation` (sum W · (T + 1)).
+        n_demonstrations: N (W with weights).
         values: the soft values of `reward` at the same horizon.
         start_distribution: `p0[s]`, shape `(S,)`.
 

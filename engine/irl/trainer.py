@@ -22,8 +22,9 @@ from engine.demonstration_checks import validate_demonstrations
 from engine.demonstrations import Demonstration
 from engine.errors import Cancelled, DemonstrationError
 from engine.features import feature_matrix
-from engine.irl.network import RewardNetwork, bound_reward, build_torch_network
+from engine.irl.network import RewardNetwork, build_torch_network
 from engine.irl.result import LearnedReward
+from engine.irl.reward_shape import terminal_rows
 from engine.irl.settings import IRLSettings
 from engine.irl.soft_vi import (
     Dynamics,
@@ -50,9 +51,11 @@ class IRLProblem:
         model: the world's tabular model.
         features: `(S − 1, 5)` features of the non-absorbing states.
         dynamics: the transitions, dense or CSR by `IRLSettings.dense_state_limit`.
-        counts: `(S,)` padded empirical visit counts, summing to N · (T + 1).
+        counts: `(S,)` padded empirical visit counts `Σ_i w_i c_i`, summing to W · (T + 1).
         n_demonstrations: N.
+        total_weight: W = Σ_i w_i (N when every weight is 1).
         horizon: T.
+        terminal: `(S − 1,)` the terminal rows, as the reward reads them off the features.
     """
 
     model: TabularModel
@@ -60,7 +63,9 @@ class IRLProblem:
     dynamics: Dynamics
     counts: np.ndarray
     n_demonstrations: int
+    total_weight: float
     horizon: int
+    terminal: np.ndarray
 
 
 def check_same_map(config: WorldConfig, demonstrations: Sequence[Demonstration]) -> None:
@@ -85,33 +90,64 @@ def check_same_map(config: WorldConfig, demonstrations: Sequence[Demonstration])
                 )
 
 
+def check_weights(weights: Sequence[float] | None, n: int) -> list[float] | None:
+    """The weights as floats, or ValueError naming the problem (one per game, each >= 0,
+    at least one > 0)."""
+    if weights is None:
+        return None
+    values = [float(w) for w in weights]
+    if len(values) != n:
+        raise ValueError(f"give one weight per demonstration: {len(values)} for {n}")
+    bad = [w for w in values if not (np.isfinite(w) and w >= 0)]
+    if bad:
+        raise ValueError(f"weights must be finite numbers >= 0, got {bad[0]!r}")
+    if sum(values) <= 0:
+        raise ValueError("at least one demonstration must weigh more than 0")
+    return values
+
+
 def build_problem(
-    config: WorldConfig, demonstrations: Sequence[Demonstration], settings: IRLSettings
+    config: WorldConfig,
+    demonstrations: Sequence[Demonstration],
+    settings: IRLSettings,
+    weights: Sequence[float] | None = None,
 ) -> IRLProblem:
-    """Check the demonstrations and gather what every iteration needs."""
+    """Check the demonstrations and gather what every iteration needs.
+
+    A game of weight 0 adds nothing to the visitation and does not set the horizon.
+    """
     demos = list(demonstrations)
     if not demos:
         raise DemonstrationError("there are no demonstrations to learn from")
+    values = check_weights(weights, len(demos))
     check_same_map(config, demos)
     validate_demonstrations(config, demos)
+    if values is not None:
+        demos, values = zip(*[(d, w) for d, w in zip(demos, values, strict=True) if w > 0])
     model = TabularModel.from_config(config)
     horizon = demonstration_horizon(demos, config.max_steps)
     sequences = [[model.state_index(a, m) for a, m in d.states()] for d in demos]
     counts = empirical_visitation(
-        state_sequences=sequences, n_states=model.n_states, horizon=horizon
+        state_sequences=sequences, n_states=model.n_states, horizon=horizon, weights=values
     )
     dynamics = prepare_dynamics(
         model.transitions,
         n_actions=model.n_actions,
         dense=model.n_states <= settings.dense_state_limit,
     )
+    features = feature_matrix(model)
+    terminal = terminal_rows(features)
+    if not np.array_equal(terminal, model.terminal[:-1]):  # pragma: no cover - a map bug
+        raise AssertionError("the features do not tell the terminal states apart on this map")
     return IRLProblem(
         model=model,
-        features=feature_matrix(model),
+        features=features,
         dynamics=dynamics,
         counts=counts,
         n_demonstrations=len(demos),
+        total_weight=float(len(demos)) if values is None else float(sum(values)),
         horizon=horizon,
+        terminal=terminal,
     )
 
 
@@ -141,11 +177,15 @@ def learn_reward(
     *,
     seed: int = 0,
     settings: IRLSettings | None = None,
+    weights: Sequence[float] | None = None,
     progress: ProgressCallback | None = None,
     should_stop: StopCheck | None = None,
 ) -> LearnedReward:
     """Learn a state reward from demonstrations with Deep MaxEnt IRL, and plan on it.
 
+    `weights` gives one weight >= 0 per demonstration (None: all 1): the empirical
+    visitation is `Σ_i w_i c_i / Σ_i w_i`, so a game of weight 0 is left out and one of
+    weight 3 counts three times (DESIGN §5, `engine.loop.weights.demonstration_weights`).
     Deterministic for a given `seed`. `progress(iteration, loss)` is called at most every
     `settings.progress_interval` seconds and on the last iteration; `should_stop()` is
     polled between iterations and, when true, raises `engine.errors.Cancelled`.
@@ -153,9 +193,10 @@ def learn_reward(
     Raises:
         DemonstrationError: no demonstrations, one from another map, or an impossible step
             (the message names the demonstration and the step).
+        ValueError: weights that are not one per demonstration, each >= 0, not all 0.
     """
     settings = settings or IRLSettings()
-    problem = build_problem(config, demonstrations, settings)
+    problem = build_problem(config, demonstrations, settings, weights)
     import torch
 
     started = time.perf_counter()
@@ -163,7 +204,7 @@ def learn_reward(
         torch.manual_seed(seed)
         network = build_torch_network(settings.hidden_size)
         curve, reward, q0 = _train(problem, network, settings, progress, should_stop)
-        weights = RewardNetwork.from_torch(network, settings.reward_bound)
+        trained = RewardNetwork.from_torch(network, settings.shape)
     model = problem.model
     policy = model.policy_table(greedy_actions(q0[:-1]))
     state_reward = reward[:-1].copy()
@@ -176,8 +217,8 @@ def learn_reward(
         seconds=time.perf_counter() - started,
         iterations=len(curve),
         horizon=problem.horizon,
-        network_state=weights.state_dict(),
-        network=weights,
+        network_state=trained.state_dict(),
+        network=trained,
     )
 
 
@@ -199,8 +240,10 @@ def _train(
         weight_decay=settings.weight_decay,
         fused=True,
     )
-    n = problem.n_demonstrations
+    n = problem.total_weight
     empirical = problem.counts / n
+    shape = settings.shape
+    terminal_t = torch.from_numpy(problem.terminal)
     ordinary = ~model.terminal[:-1]  # the non-terminal, non-absorbing states
     ordinary_t = torch.from_numpy(ordinary)
     tolerance = settings.tolerance * (problem.horizon + 1)
@@ -211,7 +254,7 @@ def _train(
     for iteration in range(1, settings.max_iterations + 1):
         if should_stop is not None and should_stop():
             raise Cancelled(f"reward learning was cancelled at iteration {iteration}")
-        live_reward = bound_reward(network(inputs)[:, 0], settings.reward_bound)
+        live_reward = shape(network(inputs)[:, 0], terminal_t)
         reward[:-1] = live_reward.detach().numpy()
         values = soft_value_iteration(
             reward=reward,

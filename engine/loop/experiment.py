@@ -20,7 +20,15 @@ from engine.explanation.types import Backend
 from engine.loop.corrective import CorrectiveDemonstrator
 from engine.loop.pipeline import RoundOptions, RoundProgress, run_round
 from engine.loop.sampling import derive_seed
-from engine.session.models import Condition, LoopSettings, Sampling, Session, WorldSettings
+from engine.loop.weights import FAILURE_WEIGHT, RECENCY_WEIGHT
+from engine.session.models import (
+    Condition,
+    Learner,
+    LoopSettings,
+    Sampling,
+    Session,
+    WorldSettings,
+)
 
 if TYPE_CHECKING:
     from engine.irl import IRLSettings
@@ -36,8 +44,15 @@ ROW_KEYS = (
     "timeout_rate",
     "episodes",
     "train_seconds",
+    "condition",
+    "learner",
+    "sampling",
+    "explainer",
+    "fallbacks",
 )
-"""The keys of every experiment row (`experiment --json`), in this order."""
+"""The keys of every experiment row (`experiment --json`), in this order. `explainer` is the
+backend that was asked (None where the condition shows no explanation); `fallbacks` counts
+the round's explanations that came from the offline fallback instead (0 or 1)."""
 
 
 @dataclass(frozen=True)
@@ -50,7 +65,8 @@ class ExperimentSettings:
     programming (episodes 0) instead of sampling `episodes` games. `sessions_dir` writes one
     session file per simulated session. `workers` > 1 runs sessions in that many processes.
     `sampling` is how a corrective round draws its earlier demonstrations: "uniform" (the
-    paper) or "recency" (its future work: later rounds weigh more).
+    paper) or "recency" (its future work: later rounds weigh more). `learner`,
+    `failure_weight` and `recency_weight` choose the reward learner of DESIGN §5.
     """
 
     slips: tuple[float, ...] = (0.0, 0.1, 0.2)
@@ -68,6 +84,9 @@ class ExperimentSettings:
     corrective_demonstrations: int = 5
     sampled_demonstrations: int = 10
     sampling: Sampling = "uniform"
+    learner: Learner = "people"
+    failure_weight: float = FAILURE_WEIGHT
+    recency_weight: float = RECENCY_WEIGHT
 
     def __post_init__(self) -> None:
         """Reject settings that would run nothing or fail midway (why: runs are long)."""
@@ -85,6 +104,12 @@ class ExperimentSettings:
             raise ValueError(f"episodes must be >= 1, got {self.episodes}")
         if self.workers < 1:
             raise ValueError(f"workers must be >= 1, got {self.workers}")
+        if self.learner not in ("people", "paper"):
+            raise ValueError(f"learner must be 'people' or 'paper', got {self.learner!r}")
+        for name in ("failure_weight", "recency_weight"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1000.0:
+                raise ValueError(f"{name} must be a number from 0 to 1000, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -122,11 +147,12 @@ def _explainer(backend: Backend) -> Any:
 
 
 def round_row(slip: float, seed: int, session: Session, index: int) -> dict[str, Any]:
-    """The experiment row of round `index` of a simulated session."""
+    """The experiment row of round `index` of a simulated session (keys: `ROW_KEYS`)."""
     record = session.rounds[index]
     ev = record.evaluation
     if ev is None:
         raise ValueError(f"round {index} of session {session.id} has no evaluation")
+    explanation = record.explanation
     return {
         "slip": slip,
         "round": index,
@@ -138,6 +164,11 @@ def round_row(slip: float, seed: int, session: Session, index: int) -> dict[str,
         "timeout_rate": ev.timeout_rate,
         "episodes": ev.episodes,
         "train_seconds": record.training_seconds,
+        "condition": session.condition,
+        "learner": session.loop.learner,
+        "sampling": session.loop.sampling,
+        "explainer": session.explainer if session.condition == "explained" else None,
+        "fallbacks": int(explanation is not None and explanation.fallback_from is not None),
     }
 
 
@@ -159,6 +190,9 @@ def new_simulated_session(settings: ExperimentSettings, slip: float, seed: int) 
             sampling=settings.sampling,
             episodes=settings.episodes,
             seed=seed,
+            learner=settings.learner,
+            failure_weight=settings.failure_weight,
+            recency_weight=settings.recency_weight,
         ),
     )
 

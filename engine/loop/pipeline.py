@@ -16,7 +16,12 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from engine.errors import Cancelled
 from engine.loop.sampling import derive_seed, training_draw
-from engine.loop.trained_round import stored_irl_settings, stored_reward_function
+from engine.loop.trained_round import (
+    learner_settings,
+    stored_irl_settings,
+    stored_reward_function,
+)
+from engine.loop.weights import demonstration_weights
 from engine.session.models import RoundRecord, Session, ShapValues
 from engine.session.status import round_complete
 
@@ -204,6 +209,14 @@ def run_round(
         record.sampled_ids = list(draw.sampled_ids)
         record.sample_seed = draw.sample_seed
         record.seed = derive_seed(work.loop.seed, index, "train")
+        loop = work.loop
+        record.training_weights = demonstration_weights(
+            [work.demonstration(i) for i in record.training_set],
+            round_index=index,
+            learner=loop.learner,
+            failure_weight=loop.failure_weight,
+            recency_weight=loop.recency_weight,
+        )
     run = _Run(
         work=work,
         record=record,
@@ -249,12 +262,14 @@ def _sample(run: _Run) -> None:
 
 def _learn(run: _Run, message: str) -> LearnedReward:
     """Learn the round's reward (deterministic for the record's seed)."""
-    from engine.irl import IRLSettings, learn_reward
+    from engine.irl import learn_reward
 
-    settings = run.options.irl_settings or IRLSettings()
+    settings = run.options.irl_settings or learner_settings(run.work.loop.learner)
     if "reward_bound" in run.record.hyperparameters:  # relearning: what it was trained with
         settings = stored_irl_settings(run.record.hyperparameters)
     demos = [run.work.demonstration(i) for i in run.record.training_set]
+    stored = run.record.training_weights
+    weights = [float(stored.get(i, 1.0)) for i in run.record.training_set]
     cap = max(settings.max_iterations, 1)
 
     def on_progress(iteration: int, loss: float) -> None:
@@ -266,6 +281,7 @@ def _learn(run: _Run, message: str) -> LearnedReward:
         demos,
         seed=run.record.seed,
         settings=settings,
+        weights=weights,
         progress=on_progress,
         should_stop=run.should_stop,
     )

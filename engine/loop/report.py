@@ -6,30 +6,24 @@ matplotlib is imported only inside `write_violin_plots`, with the Agg backend (n
 
 from __future__ import annotations
 
-import math
 import statistics
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from engine.features import FEATURE_NAMES
+from engine.loop.intervals import bootstrap_interval, paired_difference
 from engine.session.models import Session
 
 
-def _mean_spread(values: Sequence[float]) -> tuple[float, float | None]:
-    """Mean and sample standard deviation (None for a single value)."""
-    mean = statistics.fmean(values)
-    return mean, statistics.stdev(values) if len(values) > 1 else None
-
-
-def _cell(values: Sequence[float], digits: int) -> str:
-    """'0.52' or, over several seeds, '0.52 ± 0.10'."""
+def _cell(values: Sequence[float], digits: int, *, interval: bool = True) -> str:
+    """'0.52' or, over several seeds, '0.52 [0.41, 0.63]' (mean and 95% bootstrap interval)."""
     if not values:
         return "-"
-    mean, spread = _mean_spread(values)
-    if spread is None or math.isnan(spread):
-        return f"{mean:.{digits}f}"
-    return f"{mean:.{digits}f} ± {spread:.{digits}f}"
+    if len(values) == 1 or not interval:
+        return f"{statistics.fmean(values):.{digits}f}"
+    found = bootstrap_interval(values)
+    return f"{found.mean:.{digits}f} [{found.low:.{digits}f}, {found.high:.{digits}f}]"
 
 
 def _slip_label(slip: float) -> str:
@@ -47,7 +41,8 @@ def grouped(rows: Iterable[Mapping[str, Any]], key: str) -> dict[tuple[float, in
 def format_table(rows: Sequence[Mapping[str, Any]], *, title: str = "") -> str:
     """Rounds as rows, one column per slip level: win rate and mean return (Table 1's shape).
 
-    With several seeds each cell shows the mean and the spread (sample standard deviation).
+    With several seeds each cell shows the mean win rate with its 95% bootstrap interval
+    over the seeds, and the mean return.
     """
     if not rows:
         return "(no rows)"
@@ -60,7 +55,8 @@ def format_table(rows: Sequence[Mapping[str, Any]], *, title: str = "") -> str:
         [
             str(rnd),
             *(
-                f"{_cell(wins.get((s, rnd), []), 2)} ({_cell(returns.get((s, rnd), []), 1)})"
+                f"{_cell(wins.get((s, rnd), []), 2)} "
+                f"({_cell(returns.get((s, rnd), []), 1, interval=False)})"
                 for s in slips
             ),
         ]
@@ -75,12 +71,35 @@ def format_table(rows: Sequence[Mapping[str, Any]], *, title: str = "") -> str:
     lines = [title] if title else []
     lines += [
         f"Win rate (mean return) by round; seed{'s' if len(seeds) > 1 else ''} {seeds_text}"
-        + (", mean ± sd over seeds" if len(seeds) > 1 else ""),
+        + (", mean [95% interval] over seeds" if len(seeds) > 1 else ""),
         line(header),
         line(["-" * w for w in widths]),
         *(line(b) for b in body),
     ]
     return "\n".join(lines).rstrip()
+
+
+def format_comparison(rows: Sequence[Mapping[str, Any]], first: str, second: str) -> str:
+    """The paired difference of win rates `first − second` per slip level and round, with
+    its 95% bootstrap interval over the seeds both conditions ran."""
+    found = paired_difference(rows, first, second)
+    if not found:
+        return f"(no seeds ran both {first} and {second})"
+    slips = sorted({slip for slip, _ in found})
+    rounds = sorted({rnd for _, rnd in found})
+    lines = [f"Win rate {first} − {second}, paired by seed: mean [95% interval]"]
+    header = ["round", *(_slip_label(s) for s in slips)]
+    body = [
+        [str(rnd), *(str(found[(s, rnd)]) if (s, rnd) in found else "-" for s in slips)]
+        for rnd in rounds
+    ]
+    widths = [max(len(line[i]) for line in [header, *body]) for i in range(len(header))]
+    for cells in [header, ["-" * w for w in widths], *body]:
+        lines.append("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip())
+    last = rounds[-1]
+    average = statistics.fmean(found[(s, last)].mean for s in slips if (s, last) in found)
+    lines.append(f"Round {last}, averaged over the slip levels: {average:+.2f}")
+    return "\n".join(lines)
 
 
 def shap_rows_by_round(sessions: Iterable[Session], slip: float) -> dict[int, list[list[float]]]:

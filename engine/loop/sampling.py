@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.demonstrations import Demonstration
+from engine.errors import DemonstrationError
 from engine.session.models import Sampling, Session
 
 _SEED_TAGS = {"sample": 1, "train": 2, "evaluate": 3, "demonstrate": 4}
@@ -95,26 +96,42 @@ def draw_earlier(
 def training_draw(session: Session, round_index: int) -> TrainingDraw:
     """The training set of round `round_index` of `session`, per its loop settings.
 
-    Round 0: the first `initial_demonstrations` of round 0. Round r > 0: the first
-    `corrective_demonstrations` given for round r plus `sampled_demonstrations` drawn from
-    every demonstration of rounds < r, seeded by `derive_seed(loop.seed, r, "sample")`.
-    Raises ValueError when the round's demonstrations are not all given yet.
+    Round 0: every included game of round 0 (at least `initial_demonstrations`). Round
+    r > 0: every included game given for round r (at least `corrective_demonstrations`)
+    plus `sampled_demonstrations` drawn from the included games of rounds < r, seeded by
+    `derive_seed(loop.seed, r, "sample")`. An excluded game is never drawn (DESIGN §9).
+
+    Raises ValueError when the round's games are not all given yet, and
+    `DemonstrationError` when no game of the training set reached the goal (a round never
+    trains on nothing but failures).
     """
     loop = session.loop
-    given = session.demonstrations_of_round(round_index)
+    given = [demo for demo in session.demonstrations_of_round(round_index) if not demo.excluded]
     needed = loop.initial_demonstrations if round_index == 0 else loop.corrective_demonstrations
     if len(given) < needed:
         raise ValueError(
             f"round {round_index} needs {needed} demonstrations before training; "
-            f"{len(given)} given so far"
+            f"{len(given)} given so far (excluded games do not count)"
         )
-    new_ids = tuple(demo.id for demo in given[:needed])
+    new_ids = tuple(demo.id for demo in given)
     if round_index == 0:
-        return TrainingDraw(0, new_ids, (), None)
-    pool = [demo for demo in session.demonstrations if demo.round < round_index]
-    seed = derive_seed(loop.seed, round_index, "sample")
-    sampled = draw_earlier(pool, loop.sampled_demonstrations, seed, sampling=loop.sampling)
-    return TrainingDraw(round_index, new_ids, sampled, seed)
+        draw = TrainingDraw(0, new_ids, (), None)
+    else:
+        pool = earlier_pool(session, round_index)
+        seed = derive_seed(loop.seed, round_index, "sample")
+        sampled = draw_earlier(pool, loop.sampled_demonstrations, seed, sampling=loop.sampling)
+        draw = TrainingDraw(round_index, new_ids, sampled, seed)
+    if not any(session.demonstration(i).outcome == "goal" for i in draw.training_set):
+        raise DemonstrationError(
+            f"round {round_index} has no game that reached the goal to learn from: play one "
+            "more game that does (a round never trains on failures alone)"
+        )
+    return draw
+
+
+def earlier_pool(session: Session, round_index: int) -> list[Demonstration]:
+    """The games a corrective round may draw from: included games of earlier rounds."""
+    return [d for d in session.demonstrations if d.round < round_index and not d.excluded]
 
 
 def repeat_draw(session: Session, round_index: int) -> tuple[str, ...]:
@@ -122,7 +139,7 @@ def repeat_draw(session: Session, round_index: int) -> tuple[str, ...]:
     record = session.rounds[round_index]
     if record.sample_seed is None:
         return ()
-    pool = [demo for demo in session.demonstrations if demo.round < round_index]
+    pool = earlier_pool(session, round_index)
     return draw_earlier(
         pool,
         session.loop.sampled_demonstrations,

@@ -19,7 +19,8 @@ def stored_irl_settings(hyperparameters: dict[str, Any]) -> IRLSettings:
     """The `IRLSettings` a round was trained with, from its stored hyperparameters.
 
     Keys a newer version added are filled as the version that wrote the file ran: a round
-    stored without `reward_spread` was trained without that prior.
+    stored without `reward_spread` was trained without that prior, and one stored without
+    `time_never_pays` by the paper's free-sign reward.
     """
     import dataclasses
 
@@ -28,7 +29,19 @@ def stored_irl_settings(hyperparameters: dict[str, Any]) -> IRLSettings:
     known = {f.name for f in dataclasses.fields(IRLSettings)}
     values = {k: v for k, v in hyperparameters.items() if k in known}
     values.setdefault("reward_spread", 0.0)
+    values.setdefault("time_never_pays", False)
     return IRLSettings(**values)
+
+
+def learner_settings(learner: str) -> IRLSettings:
+    """The default `IRLSettings` of a session's learner ('people' or 'paper', DESIGN §5)."""
+    from engine.irl import IRLSettings
+
+    if learner == "paper":
+        return IRLSettings.paper()
+    if learner == "people":
+        return IRLSettings()
+    raise ValueError(f"learner must be 'people' or 'paper', got {learner!r}")
 
 
 def stored_reward_function(record: RoundRecord) -> Callable[[Any], Any] | None:
@@ -37,5 +50,5 @@ def stored_reward_function(record: RoundRecord) -> Callable[[Any], Any] | None:
         return None
     from engine.irl.network import RewardNetwork
 
-    bound = float(stored_irl_settings(record.hyperparameters).reward_bound)
-    return RewardNetwork.from_state_dict(record.reward_network, bound)
+    shape = stored_irl_settings(record.hyperparameters).shape
+    return RewardNetwork.from_state_dict(record.reward_network, shape)

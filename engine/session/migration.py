@@ -7,6 +7,8 @@ of version n into version n + 1, and loading runs them in order.
 Version 0 (the prototype's files) differs from version 1 in that it has no `schema_version`
 key, calls the slip probability `world.slip_probability`, has no `loop` or `explainer` keys
 (the defaults applied), and stores a round's choice as "continue" / "stop".
+Version 2 added the learner of DESIGN §5: `loop.learner`, `failure_weight`, `recency_weight`,
+`rounds[].training_weights` and `demonstrations[].excluded`.
 """
 
 from __future__ import annotations
@@ -38,7 +40,27 @@ def _v0_to_v1(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-MIGRATIONS: dict[int, Migration] = {0: _v0_to_v1}
+def _v1_to_v2(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 1 → 2 (learning from people, DESIGN §5): a version-1 file was trained by the
+    paper's learner with equal weights and nothing excluded, so it says exactly that."""
+    loop = data.get("loop")
+    if isinstance(loop, dict):
+        loop.setdefault("learner", "paper")
+    elif loop is None:
+        data["loop"] = {"learner": "paper"}
+    rounds = data.get("rounds")
+    if isinstance(rounds, list):
+        for record in rounds:
+            if isinstance(record, dict) and isinstance(record.get("training_set"), list):
+                record.setdefault(
+                    "training_weights",
+                    {i: 1.0 for i in record["training_set"] if isinstance(i, str)},
+                )
+    data["schema_version"] = 2
+    return data
+
+
+MIGRATIONS: dict[int, Migration] = {0: _v0_to_v1, 1: _v1_to_v2}
 """MIGRATIONS[n] rewrites a version-n file into version n + 1."""
 
 

@@ -23,7 +23,7 @@ from engine.session.ids import SESSION_ID_PATTERN
 if TYPE_CHECKING:
     from engine.world import WorldConfig
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 """The schema version this code writes; older files are migrated on load (`migration.py`)."""
 
 Condition = Literal["explained", "shap-only", "none"]
@@ -31,6 +31,10 @@ Condition = Literal["explained", "shap-only", "none"]
 
 Sampling = Literal["uniform", "recency"]
 """How the earlier demonstrations of a corrective round's training set are drawn (§9)."""
+
+Learner = Literal["people", "paper"]
+"""Which reward learner a session trains with (DESIGN §5): `people` (time never pays,
+weighted games; the default) or `paper` (equal weights, reward free in sign)."""
 
 Choice = Literal["correct", "finish"]
 """The demonstrator's choice after a round: give corrective demonstrations, or stop."""
@@ -158,6 +162,12 @@ class LoopSettings(BaseModel):
     """Episodes sampled to evaluate each round's policy on the true reward."""
     seed: int = 0
     """Base seed of the session; each round's seeds derive from it and are stored."""
+    learner: Learner = "people"
+    """The reward learner: 'people' (time never pays, weighted games) or 'paper' (§5)."""
+    failure_weight: float = Field(default=0.3, ge=0.0, le=1000.0, allow_inf_nan=False)
+    """Weight of a game that did not reach the goal (eaten, hole, timeout), learner 'people'."""
+    recency_weight: float = Field(default=3.0, ge=0.0, le=1000.0, allow_inf_nan=False)
+    """Weight multiplier of a corrective round's own new games, learner 'people'."""
 
 
 class ShapValues(BaseModel):
@@ -207,6 +217,8 @@ class RoundRecord(BaseModel):
     """Ids drawn from earlier rounds into the training set (empty in round 0)."""
     sample_seed: int | None = None
     """Seed of the draw of `sampled_ids` (None in round 0), so the draw can be repeated."""
+    training_weights: dict[str, float] = Field(default_factory=dict)
+    """Weight of each training demonstration, id → weight >= 0 (`demonstration_weights`)."""
     seed: int = 0
     """Seed of training and evaluation for this round."""
     hyperparameters: dict[str, Any] = Field(default_factory=dict)

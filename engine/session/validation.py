@@ -70,6 +70,16 @@ def check_session(session: Session) -> None:
             for j, demo_id in enumerate(getattr(record, key)):
                 if demo_id not in seen:
                     problems.append((f"{where}.{key}[{j}]", f"no demonstration has id {demo_id!r}"))
+        training = set(record.training_set)
+        for demo_id, weight in record.training_weights.items():
+            if demo_id not in training:
+                problems.append(
+                    (f"{where}.training_weights", f"{demo_id!r} is not in the training set")
+                )
+            elif not (weight >= 0 and weight < float("inf")):
+                problems.append(
+                    (f"{where}.training_weights", f"{demo_id!r} weighs {weight!r}, not >= 0")
+                )
         if record.policy is not None:
             _check_policy(f"{where}.policy", record.policy, ncells, problems)
         if record.shap_values is not None:

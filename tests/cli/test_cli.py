@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from wumpus_tui.cli import main
+from wumpus_tui.cli import _version, main
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "sessions"
@@ -89,7 +89,8 @@ def test_experiment_json_prints_exactly_one_object(capsys: pytest.CaptureFixture
     assert main(argv) == 0
     out = capsys.readouterr().out
     data = json.loads(out)  # one object and nothing else
-    assert set(data) == {"rows", "seconds"} and data["seconds"] > 0
+    assert set(data) == {"rows", "seconds", "version"} and data["seconds"] > 0
+    assert data["version"] == _version()
     keys = {
         "slip",
         "round",
@@ -101,8 +102,16 @@ def test_experiment_json_prints_exactly_one_object(capsys: pytest.CaptureFixture
         "timeout_rate",
         "episodes",
         "train_seconds",
+        "condition",
+        "learner",
+        "sampling",
+        "explainer",
+        "fallbacks",
     }
     assert len(data["rows"]) == 4 and all(set(row) == keys for row in data["rows"])
+    row = data["rows"][0]
+    assert (row["condition"], row["learner"], row["sampling"]) == ("explained", "people", "uniform")
+    assert (row["explainer"], row["fallbacks"]) == ("offline", 0)
     assert {(r["slip"], r["round"]) for r in data["rows"]} == {(0, 0), (0, 1), (0.2, 0), (0.2, 1)}
 
 
@@ -127,7 +136,8 @@ def test_experiment_table_with_seeds_files_and_plots(
     ]
     assert main(argv) == 0
     captured = capsys.readouterr()
-    assert "slip 0.1" in captured.out and "±" in captured.out and "round" in captured.out
+    assert "slip 0.1" in captured.out and "round" in captured.out
+    assert "95% interval" in captured.out and " [" in captured.out
     assert len(list((tmp_path / "s").glob("*.json"))) == 2
     assert (tmp_path / "p" / "shap_violins_slip_0.1.png").is_file()
     assert "done" in captured.err  # progress on stderr

@@ -67,7 +67,7 @@ def test_reward_function_evaluates_the_trained_network(
     clone = pickle.loads(pickle.dumps(learned))
     np.testing.assert_allclose(clone.reward_function(features[:7]), learned.state_reward[:7])
     stored = json.loads(json.dumps(learned.network_state))
-    rebuilt = RewardNetwork.from_state_dict(stored, learned.settings.reward_bound)
+    rebuilt = RewardNetwork.from_state_dict(stored, learned.settings.shape)
     np.testing.assert_allclose(rebuilt(features), learned.state_reward, atol=1e-12)
     with pytest.raises(ValueError, match=r"\(n, 5\)"):
         learned.reward_function(features[:, :4])

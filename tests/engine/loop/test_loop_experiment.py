@@ -44,7 +44,7 @@ def test_table_and_plots(tmp_path: Path) -> None:
         ExperimentSettings(slips=(0.0,), seeds=(0, 1), rounds=1, episodes=50, workers=1)
     )
     table = format_table(result.rows)
-    assert "slip 0" in table and "±" in table and table.count("\n") == 4
+    assert "slip 0" in table and " [" in table and table.count("\n") == 4
     paths = write_violin_plots(result.sessions, tmp_path)
     assert [p.name for p in paths] == ["shap_violins_slip_0.png"]
     assert paths[0].read_bytes()[:4] == b"\x89PNG"

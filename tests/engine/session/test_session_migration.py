@@ -48,7 +48,7 @@ def test_current_version_passes_through() -> None:
     assert migrate(data) is data
 
 
-@pytest.mark.parametrize(("version", "words"), [(2, "newer Wumpus TUI"), (-1, "whole number")])
+@pytest.mark.parametrize(("version", "words"), [(3, "newer Wumpus TUI"), (-1, "whole number")])
 def test_bad_versions(version: int, words: str) -> None:
     with pytest.raises(SessionError, match=words) as info:
         migrate({"schema_version": version}, "/x/s.json")

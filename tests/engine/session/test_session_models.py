@@ -30,10 +30,11 @@ def test_nan_in_a_loss_curve_survives_the_round_trip(store: SessionStore) -> Non
 
 def test_file_has_the_documented_keys(store: SessionStore) -> None:
     data = json.loads(store.save(full_session()).read_bytes())
-    assert data["schema_version"] == 1
+    assert data["schema_version"] == 2
     assert set(data["world"]) >= {"map_name", "slip", "monster_start", "max_steps"}
+    assert {"learner", "failure_weight", "recency_weight"} <= set(data["loop"])
     demo = data["demonstrations"][0]
-    assert {"id", "round", "outcome", "return", "steps"} <= set(demo)
+    assert {"id", "round", "outcome", "return", "steps", "excluded"} <= set(demo)
     assert set(demo["steps"][0]) >= {
         "agent",
         "monster",
@@ -42,7 +43,8 @@ def test_file_has_the_documented_keys(store: SessionStore) -> None:
         "reward",
     }
     record = data["rounds"][0]
-    assert {"training_set", "evaluation", "policy", "shap", "explanation"} <= set(record)
+    assert {"training_set", "training_weights", "evaluation", "policy", "shap"} <= set(record)
+    assert "explanation" in record
     assert set(record["evaluation"]) >= {"mean_return", "win_rate", "eaten_rate", "episodes"}
     assert set(record["shap"][0]) == {"name", "mean", "std", "mean_abs", "direction", "effect"}
     assert {"backend", "model", "markdown", "effects", "recommendations", "checks"} <= set(
