@@ -123,7 +123,8 @@ def build_problem(
     check_same_map(config, demos)
     validate_demonstrations(config, demos)
     if values is not None:
-        demos, values = zip(*[(d, w) for d, w in zip(demos, values, strict=True) if w > 0])
+        kept = [(d, w) for d, w in zip(demos, values, strict=True) if w > 0]
+        demos, values = [d for d, _ in kept], [w for _, w in kept]
     model = TabularModel.from_config(config)
     horizon = demonstration_horizon(demos, config.max_steps)
     sequences = [[model.state_index(a, m) for a, m in d.states()] for d in demos]
