@@ -6,7 +6,8 @@ rules, the LLM prompt and the consistency test all see exactly the same numbers.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Protocol
 
 from engine.attribution.types import FeatureSummary
@@ -37,12 +38,24 @@ class WorldSettings(Protocol):
     def max_steps(self) -> int: ...
 
 
+OUTCOME_WORDS = {
+    "goal": "reached the goal",
+    "hole": "fell into a hole",
+    "eaten": "were caught by the monster",
+    "timeout": "ran out of moves",
+}
+"""How a game ended, in words (plural: 'of the games, 7 reached the goal')."""
+
+
 @dataclass(frozen=True)
 class ExplanationContext:
     """Everything an explainer is told about one round.
 
     `summary` holds one `FeatureSummary` per feature in the network's input order;
     `previous` holds the earlier rounds' evaluations, oldest first, so trends can be named.
+    `training_outcomes` counts the round's training games by how they ended (goal, hole,
+    eaten, timeout); `excluded_games` names the games the person left out of learning
+    ("game 4"), so the explanation can say what it did not learn from.
     """
 
     world: WorldSettings
@@ -50,6 +63,8 @@ class ExplanationContext:
     evaluation: EvaluationResult
     round_number: int = 0
     previous: tuple[EvaluationResult, ...] = ()
+    training_outcomes: Mapping[str, int] = field(default_factory=dict)
+    excluded_games: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         """Reject contexts that would make a misleading prompt (why: checks key on names)."""
@@ -60,8 +75,13 @@ class ExplanationContext:
             raise ValueError(f"ExplanationContext.summary names a feature twice: {names}")
         if self.round_number < 0:
             raise ValueError(f"round_number must be >= 0, got {self.round_number}")
+        unknown = set(self.training_outcomes) - set(OUTCOME_WORDS)
+        if unknown:
+            raise ValueError(f"training_outcomes has unknown outcomes {sorted(unknown)}")
         object.__setattr__(self, "summary", tuple(self.summary))
         object.__setattr__(self, "previous", tuple(self.previous))
+        object.__setattr__(self, "training_outcomes", dict(self.training_outcomes))
+        object.__setattr__(self, "excluded_games", tuple(self.excluded_games))
 
     def feature(self, name: str) -> FeatureSummary | None:
         """The summary row of feature `name`, or None if the round has none."""
@@ -179,6 +199,29 @@ def history_text(context: ExplanationContext) -> str:
     return "\n".join(lines)
 
 
+def training_games_text(context: ExplanationContext) -> str:
+    """How the round's training games ended, and which games the person excluded."""
+    counts = context.training_outcomes
+    total = sum(counts.values())
+    lines = []
+    if total:
+        lines.append(f"The agent learned from {total} games. Of these:")
+        lines += [
+            f"- {counts.get(outcome, 0)} ({counts.get(outcome, 0) / total:.0%}) {words}"
+            for outcome, words in OUTCOME_WORDS.items()
+        ]
+    else:
+        lines.append("How the training games ended was not recorded.")
+    if context.excluded_games:
+        lines.append(
+            "The person excluded these games from learning (the agent did not learn from "
+            f"them): {', '.join(context.excluded_games)}."
+        )
+    else:
+        lines.append("The person excluded no games.")
+    return "\n".join(lines)
+
+
 def world_text(world: WorldSettings) -> str:
     """The world's settings as a short list."""
     start = world.monster_start
@@ -209,6 +252,7 @@ def build_prompt(context: ExplanationContext) -> str:
         world=world_text(context.world),
         metrics=metrics_text(context.evaluation),
         history=history_text(context),
+        training_games=training_games_text(context),
         effects_example=", ".join(f'"{n}": "rises | falls | negligible"' for n in names),
         assessments_example=", ".join(f'"{n}": "right | wrong | unclear"' for n in names),
         importance_example=", ".join(f'"{n}"' for n in names),

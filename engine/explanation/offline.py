@@ -6,6 +6,8 @@ contradict the computed directions (DESIGN §7) and only ever advise playing wel
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from engine.attribution.summary import NegligibleReason, negligible_reason
 from engine.attribution.types import Effect, FeatureSummary
 from engine.evaluation_result import EvaluationResult
@@ -17,7 +19,7 @@ from engine.explanation.catalogue import (
     feature_catalogue,
     grid_direction,
 )
-from engine.explanation.context import ExplanationContext
+from engine.explanation.context import OUTCOME_WORDS, ExplanationContext
 from engine.explanation.types import Assessment, Backend, Change, Explanation, Recommendation
 
 OFFLINE_MODEL = "offline-rules-1"
@@ -47,6 +49,10 @@ _ADVICE: dict[tuple[str, ...], str] = {
         "Head for the goal in every game: make each move bring you nearer to it, "
         "unless a hole or the monster is in the way."
     ),
+    ("distance_to_goal", "closer", "timeout"): (
+        "Show it heading for the goal in every game and finish each one: a wait is for "
+        "letting the monster pass, not for standing still."
+    ),
 }
 
 _WANTED = {
@@ -62,9 +68,19 @@ keep farther from it, whatever the Shapley direction says: a direction can be ri
 too weak to keep the agent safe, and the evaluation shows it."""
 
 _LOSSES = (
-    ("eaten_rate", "distance_to_monster", "was caught by the monster"),
-    ("hole_rate", "distance_to_hole", "fell into a hole"),
+    ("eaten_rate", "distance_to_monster", "farther", "was caught by the monster"),
+    ("hole_rate", "distance_to_hole", "farther", "fell into a hole"),
+    (
+        "timeout_rate",
+        "distance_to_goal",
+        "closer",
+        "ran out of moves (it stood still or walked in circles)",
+    ),
 )
+"""Each way of losing a game: its rate, the feature whose advice addresses it, the change."""
+
+COST_OF_FEATURE = {feature: rate for rate, feature, _, _ in _LOSSES}
+"""The evaluation rate (games lost that way) that each distance feature's advice addresses."""
 
 
 def assess(effect: Effect, intent: Effect | None) -> Assessment:
@@ -104,15 +120,16 @@ def _why_negligible(item: FeatureSummary, total: float) -> NegligibleReason:
     return negligible_reason(item.direction, item.mean_abs, total)
 
 
-def _rho(item: FeatureSummary) -> str:
-    """rho for the text."""
-    return "undefined" if item.direction is None else f"{item.direction:+.2f}"
+def _direction_number(item: FeatureSummary) -> str:
+    """The direction statistic for the details part: −1 to +1, or 'not defined'."""
+    return "not defined" if item.direction is None else f"{item.direction:+.2f}"
 
 
 def _reading(item: FeatureSummary, intent: Effect | None, total: float) -> str:
-    """One bullet of 'what the values say': the effect in words, and whether it is right."""
-    numbers = f"(rho {_rho(item)}, {_share(item, total)} of the importance)"
-    head = f"- **{_title(item.name)}** {numbers}: "
+    """One bullet of 'what the values say': the effect in words, and whether it is right.
+
+    Plain words only (DESIGN §8): the numbers go to the details part and the chart."""
+    head = f"- **{_title(item.name)}** ({_share(item, total)} of what it pays attention to): "
     if item.effect == "negligible":
         text = _NEGLIGIBLE_READINGS[_why_negligible(item, total)]
         if item.name in _WANTED:
@@ -169,11 +186,33 @@ def _results(evaluation: EvaluationResult, previous: tuple[EvaluationResult, ...
     return text
 
 
-def _advice(feature: str, change: Change, slip: float) -> str | None:
-    """The advice for one change, in words that fit the world (no slips when slip is 0)."""
+def _advice(feature: str, change: Change, slip: float, *, loss: str | None = None) -> str | None:
+    """The advice for one change, in words that fit the world (no slips when slip is 0) and,
+    where a loss has its own wording (running out of moves), the loss."""
+    if loss is not None and (feature, change, loss) in _ADVICE:
+        return _ADVICE[(feature, change, loss)]
     if slip <= 0 and (feature, change, "no slip") in _ADVICE:
         return _ADVICE[(feature, change, "no slip")]
     return _ADVICE.get((feature, change))
+
+
+def _shares(training_outcomes: Mapping[str, int] | None) -> dict[str, float]:
+    """Share of the training games that ended each way (empty when not known)."""
+    counts = dict(training_outcomes or {})
+    total = sum(counts.values())
+    return {outcome: n / total for outcome, n in counts.items()} if total else {}
+
+
+def _cost(
+    rec: Recommendation, evaluation: EvaluationResult | None, shares: Mapping[str, float]
+) -> float:
+    """The share of games lost in the way this recommendation addresses: the agent's test
+    games or the games it learned from, whichever lost more (0 if it addresses no loss)."""
+    rate = COST_OF_FEATURE.get(rec.feature)
+    if rate is None:
+        return 0.0
+    agent = 0.0 if evaluation is None else float(getattr(evaluation, rate))
+    return max(agent, shares.get(rate.removesuffix("_rate"), 0.0))
 
 
 def offline_recommendations(
@@ -182,14 +221,19 @@ def offline_recommendations(
     evaluation: EvaluationResult | None = None,
     *,
     slip: float,
+    training_outcomes: Mapping[str, int] | None = None,
 ) -> tuple[Recommendation, ...]:
-    """The changes to ask for: every feature whose effect is wrong, then every one ignored,
-    then every danger the agent still loses many games to (`OUTCOME_ADVICE_RATE`).
+    """The changes to ask for: every feature whose effect is wrong, every one ignored, and
+    every way games are still lost often (`OUTCOME_ADVICE_RATE`): caught, fell in, or ran
+    out of moves, in the agent's test games or in the games it learned from (those are
+    drawn again into later rounds); ordered by the share of games each costs, most first
+    (DESIGN §8).
 
     Only features with an intent get one, always toward the intent, so the advice is never
     harmful (never `closer` to a hole or the monster). `slip` picks the advice's wording.
     """
     total = sum(item.mean_abs for item in summary)
+    shares = _shares(training_outcomes)
     wrong: list[FeatureSummary] = []
     ignored: list[FeatureSummary] = []
     for item in summary:
@@ -201,7 +245,7 @@ def offline_recommendations(
         elif item.effect != intent:
             wrong.append(item)
     ordered = sorted(wrong, key=lambda i: -i.mean_abs) + sorted(ignored, key=lambda i: -i.mean_abs)
-    out = []
+    out: dict[str, Recommendation] = {}
     for item in ordered:
         change = _change_for(catalogue.intent_of(item.name))  # type: ignore[arg-type]
         advice = _advice(item.name, change, slip)
@@ -216,18 +260,62 @@ def offline_recommendations(
                 else f"it hardly takes {thing} into account yet"
             )
             advice = f"{advice} (The agent needs this: {why}.)"
-        out.append(Recommendation(feature=item.name, change=change, advice=advice))
-    asked = {rec.feature for rec in out}
+        out[item.name] = Recommendation(feature=item.name, change=change, advice=advice)
     names = {item.name for item in summary}
-    for rate_name, feature, what in _LOSSES if evaluation is not None else ():
-        rate = getattr(evaluation, rate_name)
-        if rate >= OUTCOME_ADVICE_RATE and feature in names and feature not in asked:
-            advice = (
-                f"The agent {what} in {rate:.0%} of its games, so it has not learned enough "
-                f"about this yet. {_advice(feature, 'farther', slip)}"
+    for rate_name, feature, change, what in _LOSSES if evaluation is not None else ():
+        loss = rate_name.removesuffix("_rate")
+        rate, share = float(getattr(evaluation, rate_name)), shares.get(loss, 0.0)
+        if max(rate, share) < OUTCOME_ADVICE_RATE or feature not in names:
+            continue
+        if rate >= OUTCOME_ADVICE_RATE:
+            why = f"The agent {what} in {rate:.0%} of its games."
+        else:
+            n = round(share * sum((training_outcomes or {}).values()))
+            why = (
+                f"{n} of the games it learned from {OUTCOME_WORDS[loss]}, and it learns "
+                "from those too."
             )
-            out.append(Recommendation(feature=feature, change="farther", advice=advice))
-    return tuple(out)
+        advice = f"{why} {_advice(feature, change, slip, loss=loss)}"  # type: ignore[arg-type]
+        out[feature] = Recommendation(feature=feature, change=change, advice=advice)  # type: ignore[arg-type]
+    return tuple(sorted(out.values(), key=lambda rec: -_cost(rec, evaluation, shares)))
+
+
+def _training_games(context: ExplanationContext) -> str:
+    """How the training games ended, and the games left out, in a sentence or two."""
+    counts = context.training_outcomes
+    total = sum(counts.values())
+    text = ""
+    if total:
+        won = counts.get("goal", 0)
+        text = f"The agent learned from {total} of your games; {won} of them reached the goal."
+        lost = [
+            f"{counts[o]} {OUTCOME_WORDS[o]}"
+            for o in ("eaten", "hole", "timeout")
+            if counts.get(o, 0)
+        ]
+        if lost:
+            text += f" Of the others, {', '.join(lost)}; those count less than a won game."
+    if context.excluded_games:
+        names = ", ".join(context.excluded_games)
+        text += f" You left {names} out of learning, so the agent did not learn from them."
+    return text.strip()
+
+
+def _details(summary: tuple[FeatureSummary, ...], total: float) -> list[str]:
+    """The numbers behind the words, for whoever wants them (a details part, DESIGN §8)."""
+    lines = [
+        "## Details",
+        "",
+        "Importance is each feature's share of the average absolute Shapley value; direction "
+        "runs from −1 (the score falls as the value grows) to +1 (it rises).",
+        "",
+    ]
+    for item in summary:
+        lines.append(
+            f"- {_title(item.name)}: importance {_share(item, total)}, direction "
+            f"{_direction_number(item)}, read as {item.effect}"
+        )
+    return lines
 
 
 def offline_explanation(context: ExplanationContext) -> Explanation:
@@ -241,7 +329,11 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
     by_importance = sorted(summary, key=lambda item: -item.mean_abs)
     readings = [_reading(item, catalogue.intent_of(item.name), total) for item in by_importance]
     recommendations = offline_recommendations(
-        summary, catalogue, context.evaluation, slip=context.world.slip
+        summary,
+        catalogue,
+        context.evaluation,
+        slip=context.world.slip,
+        training_outcomes=context.training_outcomes,
     )
     if recommendations:
         changes = [f"- {rec.advice}" for rec in recommendations]
@@ -249,8 +341,10 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
         changes = ["- Nothing needs to change: keep playing the way you do."]
     changes.append(
         "- Always play each game as well as you can: the agent learns from everything you "
-        "show it, mistakes included."
+        "show it, mistakes included. A game that went wrong by accident can be left out "
+        "of learning."
     )
+    games = _training_games(context)
     markdown = "\n".join(
         [
             "## What each feature means",
@@ -264,10 +358,13 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
             *readings,
             "",
             _results(context.evaluation, context.previous),
+            *(["", games] if games else []),
             "",
             "## What to change in the demonstrations",
             "",
             *changes,
+            "",
+            *_details(summary, total),
         ]
     )
     explanation = Explanation(

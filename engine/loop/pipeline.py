@@ -384,12 +384,21 @@ def explanation_context(session: Session, index: int) -> ExplanationContext:
             f"round {index} of session {session.id} has no Shapley values or results yet"
         )
     previous = tuple(r.evaluation for r in session.rounds[:index] if r.evaluation is not None)
+    weights = record.training_weights
+    outcomes: dict[str, int] = {}
+    for demo_id in record.training_set:
+        if weights.get(demo_id, 1.0) > 0:
+            outcome = session.demonstration(demo_id).outcome
+            outcomes[outcome] = outcomes.get(outcome, 0) + 1
+    excluded = tuple(session.game_label(d.id) for d in session.demonstrations if d.excluded)
     return ExplanationContext(
         world=session.world.to_config(),
         summary=tuple(record.shap),
         evaluation=record.evaluation,
         round_number=index,
         previous=previous,
+        training_outcomes=outcomes,
+        excluded_games=excluded,
     )
 
 

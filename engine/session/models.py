@@ -336,6 +336,13 @@ class Session(BaseModel):
         """The demonstrations given for round `index`, in order."""
         return [d for d in self.demonstrations if d.round == index]
 
+    def game_label(self, demonstration_id: str) -> str:
+        """How people call a game: 'game 7' is the session's seventh (KeyError if none)."""
+        for i, demo in enumerate(self.demonstrations):
+            if demo.id == demonstration_id:
+                return f"game {i + 1}"
+        raise KeyError(demonstration_id)
+
     def next_demonstration_id(self) -> str:
         """A fresh id in the simulators' style ('d000', 'd001', ...)."""
         taken = {d.id for d in self.demonstrations}

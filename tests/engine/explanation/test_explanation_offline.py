@@ -64,7 +64,13 @@ def contexts(draw: st.DrawFn) -> ExplanationContext:
         episodes=draw(st.sampled_from([0, 1000])),
     )
     slip = draw(st.sampled_from([0.0, 0.1, 0.2]))
-    return ExplanationContext(world(slip), summary, evaluation, 0, ())
+    outcomes = draw(
+        st.dictionaries(st.sampled_from(["goal", "hole", "eaten", "timeout"]), st.integers(0, 15))
+    )
+    excluded = tuple(draw(st.lists(st.sampled_from(["game 2", "game 9"]), unique=True)))
+    return ExplanationContext(
+        world(slip), summary, evaluation, 0, (), training_outcomes=outcomes, excluded_games=excluded
+    )
 
 
 def _line_of(markdown: str, name: str) -> str:
@@ -116,9 +122,12 @@ def test_offline_never_contradicts_the_numbers(context: ExplanationContext) -> N
         assert (rec.feature, rec.change) not in HARMFUL_CHANGES
         assert advises_failure(rec.advice) is None
         assert rec.change == TOWARD[INTENT[rec.feature]]
+    counts = context.training_outcomes
+    games = sum(counts.values()) or 1
     losses = {
-        "distance_to_monster": context.evaluation.eaten_rate,
-        "distance_to_hole": context.evaluation.hole_rate,
+        "distance_to_monster": max(context.evaluation.eaten_rate, counts.get("eaten", 0) / games),
+        "distance_to_hole": max(context.evaluation.hole_rate, counts.get("hole", 0) / games),
+        "distance_to_goal": max(context.evaluation.timeout_rate, counts.get("timeout", 0) / games),
     }
     for name, item in summary.items():
         needs_change = INTENT[name] is not None and item.effect != INTENT[name]
