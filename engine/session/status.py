@@ -26,22 +26,29 @@ class SessionStatus:
     round: int
     """The round concerned (the last round when finished)."""
     demonstrations_given: int
-    """Demonstrations already given for this round."""
+    """Demonstrations already given for this round and not excluded from learning."""
     demonstrations_needed: int
-    """Demonstrations this round needs before training."""
+    """Demonstrations this round needs before training (one more than the loop's count
+    while none of the round's included games reached the goal)."""
     rating: int | None = None
     """The round's rating, once given."""
     interview_done: bool = True
     """When finished: whether the closing questions were answered and saved (a quit can
     leave them half answered; the session then resumes at the questions)."""
+    needs_a_win: bool = False
+    """The round has its games, but none of the included ones reached the goal: it asks
+    for another game instead of training on failures alone (DESIGN §9)."""
+    excluded: int = 0
+    """Games of this round the demonstrator excluded from learning."""
 
     def describe(self) -> str:
         """One line for listings and resume prompts, e.g. 'Demonstration 8 of 15'."""
         r, given, needed = self.round, self.demonstrations_given, self.demonstrations_needed
+        extra = " (one that reaches the goal)" if self.needs_a_win else ""
         if self.phase == "demonstrating":
-            return f"Demonstration {given + 1} of {needed}"
+            return f"Demonstration {given + 1} of {needed}{extra}"
         if self.phase == "correcting":
-            return f"Round {r}: corrective demonstration {given + 1} of {needed}"
+            return f"Round {r}: corrective demonstration {given + 1} of {needed}{extra}"
         if self.phase == "training":
             return f"Round {r}: {given} demonstrations ready — not yet trained"
         if self.phase == "reviewing":
@@ -91,14 +98,23 @@ def session_status(session: Session) -> SessionStatus:
         current += 1
     loop = session.loop
     needed = loop.initial_demonstrations if current == 0 else loop.corrective_demonstrations
-    given = len(session.demonstrations_of_round(current))
+    games = session.demonstrations_of_round(current)
+    included = [demo for demo in games if not demo.excluded]
+    excluded = len(games) - len(included)
+    given = len(included)
     record = rounds[current] if current < len(rounds) else None
+    untrained = record is None or not record.stages_done
+    needs_a_win = untrained and given >= needed and not any(d.outcome == "goal" for d in included)
+    if needs_a_win:
+        needed = given + 1
 
-    if given < needed and (record is None or not record.stages_done):
+    if given < needed and untrained:
         phase: Phase = "demonstrating" if current == 0 else "correcting"
-        return SessionStatus(phase, current, given, needed)
+        return SessionStatus(
+            phase, current, given, needed, needs_a_win=needs_a_win, excluded=excluded
+        )
     if record is None or not round_complete(session, record):
-        return SessionStatus("training", current, given, needed)
+        return SessionStatus("training", current, given, needed, excluded=excluded)
     if record.rating is None and "reviewed" not in record.stages_done:
-        return SessionStatus("reviewing", current, given, needed)
-    return SessionStatus("rating", current, given, needed, rating=record.rating)
+        return SessionStatus("reviewing", current, given, needed, excluded=excluded)
+    return SessionStatus("rating", current, given, needed, rating=record.rating, excluded=excluded)

@@ -28,8 +28,10 @@ FEATURES = (
 )
 
 
-def make_demo(index: int, round: int = 0, steps: int = 6) -> Demonstration:
-    """A demonstration walking down column 0 and back (cells stay inside the 4x4 map)."""
+def make_demo(index: int, round: int = 0, steps: int = 6, outcome: str = "goal") -> Demonstration:
+    """A demonstration walking down column 0 and back (cells stay inside the 4x4 map).
+
+    Only its cells are checked on load; `outcome` is what the status and the loop read."""
     path = [0, 4, 8, 4] * (steps // 4 + 1)
     made = [
         Step(
@@ -47,7 +49,7 @@ def make_demo(index: int, round: int = 0, steps: int = 6) -> Demonstration:
         steps=made,
         final_agent=path[steps],
         final_monster=2,
-        outcome="timeout",
+        outcome=outcome,
         **{"return": -float(steps)},
         source="naive",
         created_at="2025-01-01T00:00:00+00:00",

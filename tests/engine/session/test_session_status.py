@@ -93,3 +93,26 @@ def test_finished_by_choice_or_interview() -> None:
     assert _status(early)[0] == "finished"
     assert session_status(early).interview_done is False
     assert _status(early)[-1] == "Finished after 1 round — closing questions not answered"
+
+
+def test_excluded_games_do_not_count_and_a_round_needs_a_won_game() -> None:
+    session = make_session(15, rounds=0)
+    session.demonstrations = [
+        d.model_copy(update={"outcome": "eaten"}) for d in session.demonstrations
+    ]
+    status = session_status(session)
+    assert (status.phase, status.demonstrations_needed, status.needs_a_win) == (
+        "demonstrating",
+        16,
+        True,
+    )
+    assert status.describe() == "Demonstration 16 of 16 (one that reaches the goal)"
+    session.demonstrations = [
+        *session.demonstrations[:-1],
+        session.demonstrations[-1].model_copy(update={"outcome": "goal", "excluded": True}),
+    ]
+    status = session_status(session)
+    assert (status.demonstrations_given, status.excluded, status.needs_a_win) == (14, 1, False)
+    assert status.describe() == "Demonstration 15 of 15"
+    session.demonstrations.append(make_demo(15, outcome="goal"))
+    assert session_status(session).phase == "training"
