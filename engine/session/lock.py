@@ -3,18 +3,25 @@
 A lock on the session file itself would be lost at each atomic rename, and a PID file goes
 stale when a process is killed; an flock is released by the OS when its holder dies. The
 holder writes its pid into the lock file only so that the refusal can name it.
+
+Where `fcntl` does not exist (Windows) the same lock is taken with `msvcrt.locking` on one
+byte of the lock file (also released by the OS when the process dies); where neither exists,
+an exclusive-create marker file stands in (see `engine.session.lock_backend`).
 """
 
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import os
 from pathlib import Path
 from types import TracebackType
 
 from engine.session.errors import SessionError, SessionLockedError
+from engine.session.lock_backend import lock_exclusive, unlock
 from engine.session.storage import FILE_MODE
+
+# Windows has no O_NOFOLLOW (nor symlinks an ordinary user makes); 0 leaves the flag out there.
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 
 
 def lock_path(session_path: Path) -> Path:
@@ -44,7 +51,7 @@ class SessionLock:
         if self._fd is not None:
             return self
         try:
-            fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, FILE_MODE)
+            fd = os.open(self.path, os.O_RDWR | os.O_CREAT | _NOFOLLOW, FILE_MODE)
         except OSError as error:
             raise SessionError(
                 f"cannot create the lock file {self.path.name} ({error.strerror}); "
@@ -52,14 +59,15 @@ class SessionLock:
                 path=self.path,
             ) from error
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            lock_exclusive(fd, self.path)
         except OSError as error:
             pid = _read_pid(fd)
             os.close(fd)
             raise SessionLockedError(self.session_id, path=self.path, pid=pid) from error
         with contextlib.suppress(OSError):
             os.ftruncate(fd, 0)
-            os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+            os.lseek(fd, 0, os.SEEK_SET)
+            os.write(fd, f"{os.getpid()}\n".encode())
         self._fd = fd
         return self
 
@@ -70,6 +78,7 @@ class SessionLock:
         fd, self._fd = self._fd, None
         with contextlib.suppress(OSError):
             os.ftruncate(fd, 0)
+        unlock(fd, self.path)
         os.close(fd)  # closing the last descriptor releases the flock
 
     def __enter__(self) -> SessionLock:
@@ -87,7 +96,8 @@ class SessionLock:
 def _read_pid(fd: int) -> int | None:
     """The pid the holder wrote into the lock file, if it is readable."""
     try:
-        text = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
+        os.lseek(fd, 0, os.SEEK_SET)
+        text = os.read(fd, 32).decode("ascii", "replace").strip()
     except OSError:
         return None
     return int(text) if text.isdigit() else None
