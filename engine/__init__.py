@@ -14,7 +14,20 @@ import gymnasium
 __version__ = "0.1.0"
 
 if "WumpusWorld-v0" not in gymnasium.registry:
-    gymnasium.register(id="WumpusWorld-v0", entry_point="engine.world.env:WumpusWorldEnv")
+    # The limit is the world's own (max_steps=100), told to gymnasium so that TimeLimit and
+    # TimeAwareObservation know it; TimeoutOutcome names the outcome of a shorter limit.
+    gymnasium.register(
+        id="WumpusWorld-v0",
+        entry_point="engine.world.env:WumpusWorldEnv",
+        max_episode_steps=100,
+        additional_wrappers=(
+            gymnasium.envs.registration.WrapperSpec(
+                name="TimeoutOutcome",
+                entry_point="engine.world.wrappers:TimeoutOutcome",
+                kwargs={},
+            ),
+        ),
+    )
 
 _EXPORTS = {
     "WorldConfig": "engine.world.config",

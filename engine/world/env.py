@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -10,6 +11,7 @@ from gymnasium import spaces
 
 from engine.world.config import WorldConfig
 from engine.world.dynamics import N_ACTIONS, sample_step
+from engine.world.render import HumanWindow, rgb_frame
 
 
 class WumpusWorldEnv(gym.Env):
@@ -40,7 +42,14 @@ class WumpusWorldEnv(gym.Env):
     One step: the agent moves (with probability `slip` in a uniformly random direction; off
     the grid it stays); a hole, then the goal, then the monster's cell end the episode;
     otherwise the monster moves and ends it if it lands on the agent. Truncated after
-    `max_steps` steps (100).
+    `max_steps` steps (100). `gymnasium.make` also wraps it in `TimeLimit(max_episode_steps=100)`
+    and `TimeoutOutcome`, so a shorter `max_episode_steps=N` ends with outcome "timeout" too.
+
+    ## Rendering
+    `"ansi"`: the grid as text (A agent, M monster, H hole, G goal). `"rgb_array"`: a uint8
+    image, 32 pixels a cell (for video recorders and `gymnasium.utils.play`, whose keys
+    `get_keys_to_action()` gives: w a s d). `"human"`: a pygame window where a display and
+    pygame exist; otherwise one warning and the text grid on stdout.
 
     ## Information
     `info["outcome"]` is "goal", "hole", "eaten" or "timeout" on the last step, None before;
@@ -48,27 +57,36 @@ class WumpusWorldEnv(gym.Env):
 
     ## Arguments
     `gymnasium.make("WumpusWorld-v0", slip=0.1, map_name="4x4", monster_start="random",
-    max_steps=100, map_seed=0, render_mode="ansi")`, or `config=WorldConfig(...)`.
+    max_steps=100, map_seed=0, render_mode="ansi")`, or `config=WorldConfig(...)` (or the same
+    settings as a mapping, which is what `EnvSpec.from_json` gives back).
 
     ## Version History
-    * v0: initial version.
+    * v0: initial version; registered with `max_episode_steps=100`, rgb_array and human
+      rendering added without changing the dynamics.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["ansi"], "render_fps": 4}
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["ansi", "rgb_array", "human"],
+        "render_fps": 4,
+    }
 
     def __init__(
         self,
         render_mode: str | None = None,
         *,
-        config: WorldConfig | None = None,
+        config: WorldConfig | Mapping[str, Any] | None = None,
         **settings: Any,
     ) -> None:
         if config is not None and settings:
             raise ValueError("pass either config=WorldConfig(...) or keyword settings, not both")
+        if isinstance(config, Mapping):  # a spec read back from JSON holds the config as a dict
+            config = WorldConfig(**config)
         self.config = config if config is not None else WorldConfig(**settings)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+            modes = ", ".join(repr(mode) for mode in self.metadata["render_modes"])
+            raise ValueError(f"render_mode must be None or one of {modes}, got {render_mode!r}")
         self.render_mode = render_mode
+        self._window: HumanWindow | None = None
         self.world_map = self.config.world_map
         n = self.world_map.ncells
         self.observation_space = spaces.MultiDiscrete([n, n])
@@ -95,6 +113,8 @@ class WumpusWorldEnv(gym.Env):
             self.monster = int(start)
         self.steps = 0
         self.last_outcome = None
+        if self.render_mode == "human":
+            self.render()
         return self._observation(), {"outcome": None}
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -117,13 +137,36 @@ class WumpusWorldEnv(gym.Env):
             outcome = "timeout"
         self.last_outcome = outcome
         info = {"outcome": outcome, "intended_action": int(action), "executed_action": executed}
+        if self.render_mode == "human":
+            self.render()
         return self._observation(), reward, terminated, truncated, info
 
-    def render(self) -> str | None:
-        """The grid as text: A agent, M monster, H hole, G goal, S start, . ice, + track."""
-        if self.render_mode != "ansi":
-            return None
-        return render_grid(self.world_map, self.agent, self.monster) + "\n"
+    def render(self) -> str | np.ndarray | None:
+        """The current picture in `render_mode`: text ("ansi"), an RGB image ("rgb_array"),
+        or a window ("human", returns None); None without a render mode."""
+        if self.render_mode == "ansi":
+            return render_grid(self.world_map, self.agent, self.monster) + "\n"
+        if self.render_mode == "rgb_array":
+            return rgb_frame(self.world_map, self.agent, self.monster)
+        if self.render_mode == "human":
+            if self._window is None:
+                self._window = HumanWindow(self.metadata["render_fps"])
+            self._window.show(
+                rgb_frame(self.world_map, self.agent, self.monster),
+                render_grid(self.world_map, self.agent, self.monster) + "\n",
+            )
+        return None
+
+    def close(self) -> None:
+        """Close the human-mode window, if one was opened."""
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+        super().close()
+
+    def get_keys_to_action(self) -> dict[tuple[str, ...], int]:
+        """Keys for `gymnasium.utils.play`: a left, s down, d right, w up."""
+        return {("a",): 0, ("s",): 1, ("d",): 2, ("w",): 3}
 
 
 def render_grid(world_map: Any, agent: int, monster: int) -> str:

@@ -113,7 +113,7 @@ def test_bad_arguments_raise_clear_errors() -> None:
     with pytest.raises(ValueError, match=r"slip must be in \[0, 1\]"):
         WumpusWorldEnv(slip=1.5)
     with pytest.raises(ValueError, match="render_mode"):
-        WumpusWorldEnv(render_mode="human")
+        WumpusWorldEnv(render_mode="rgb")
     env = WumpusWorldEnv()
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action must be 0-3"):
