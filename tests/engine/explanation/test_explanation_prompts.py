@@ -91,6 +91,7 @@ def test_prompts_load_from_the_built_wheel(tmp_path: Path) -> None:
     site = tmp_path / "site"
     with zipfile.ZipFile(wheel) as archive:
         assert "engine/prompts/manual.md" in archive.namelist()
+        assert "engine/schema/session.schema.json" in archive.namelist()  # issue 14
         archive.extractall(site)
     root = str(ROOT)
     script = (
