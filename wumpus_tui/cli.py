@@ -190,6 +190,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ses.add_argument("--json", action="store_true", help="print the listing as JSON")
     _add_sessions_dir(ses, top=False)
+
+    from wumpus_tui.cli_export import add_export_parser  # argparse only, like this file
+
+    _add_sessions_dir(add_export_parser(commands), top=False)
     return parser
 
 
@@ -245,6 +249,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from wumpus_tui.cli_commands import run_sessions_command
 
             return run_sessions_command(args)
+        if args.command == "export":
+            from wumpus_tui.cli_export import run_export_command
+
+            return run_export_command(args)
         return run_tui(args)
     except UsageError as error:
         parser.print_usage(sys.stderr)

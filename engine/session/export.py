@@ -1,0 +1,319 @@
+"""A study's sessions folder as three flat tables a researcher loads in one line.
+
+`rounds` has one row per session and round (settings, condition, learner, outcome rates,
+mean return, the Shapley summary per feature, rating, fallbacks, explainer and model);
+`demonstrations` one row per game (outcome, length, round, excluded, source); `interview` one
+row per session and answered question. CSV is always written (stdlib `csv`); Parquet needs
+pyarrow (`pip install 'wumpus-tui[parquet]'`). A file that cannot be read is listed in
+`StudyTables.skipped` and left out: one bad file never stops a study's export.
+
+Fields added by later schema versions (`excluded`, `learner`, the training weights) are read
+with defaults, so files from before and after them export alike.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from engine.features import FEATURE_NAMES
+from engine.session.errors import SessionError
+from engine.session.models import INTERVIEW_QUESTIONS, RoundRecord, Session
+from engine.session.store import SessionStore
+
+ExportFormat = Literal["csv", "parquet"]
+TABLES = ("rounds", "demonstrations", "interview")
+
+_SETTINGS_COLUMNS = (
+    "session_id",
+    "session_name",
+    "condition",
+    "learner",
+    "explainer",
+    "sampling",
+    "failure_weight",
+    "recency_weight",
+    "map_name",
+    "slip",
+    "monster_start",
+    "max_steps",
+    "map_seed",
+)
+_SHAP_STATS = ("mean", "std", "mean_abs", "direction", "effect")
+ROUND_COLUMNS: tuple[str, ...] = (
+    *_SETTINGS_COLUMNS,
+    "round",
+    "seed",
+    "sample_seed",
+    "training_games",
+    "sampled_games",
+    "training_weight_total",
+    "training_seconds",
+    "episodes",
+    "mean_return",
+    "win_rate",
+    "eaten_rate",
+    "hole_rate",
+    "timeout_rate",
+    *(f"shap_{name}_{stat}" for name in FEATURE_NAMES for stat in _SHAP_STATS),
+    "rating",
+    "choice",
+    "explanation_backend",
+    "explanation_model",
+    "explanation_answered_model",
+    "explanation_temperature",
+    "explanation_seed",
+    "fallbacks",
+    "fallback_from",
+    "contradictions",
+    "checks",
+    "stages_done",
+)
+"""Columns of the rounds table, in order; a value not reached yet (e.g. no rating) is empty."""
+
+DEMONSTRATION_COLUMNS: tuple[str, ...] = (
+    "session_id",
+    "condition",
+    "learner",
+    "slip",
+    "demonstration_id",
+    "round",
+    "source",
+    "outcome",
+    "length",
+    "return",
+    "excluded",
+    "trained_in_rounds",
+    "created_at",
+)
+"""Columns of the demonstrations table; `trained_in_rounds` lists rounds as "0;1"."""
+
+INTERVIEW_COLUMNS: tuple[str, ...] = (
+    "session_id",
+    "condition",
+    "question",
+    "wording",
+    "answer",
+    "completed_at",
+)
+"""Columns of the interview table (long format: one row per answered question)."""
+
+COLUMNS = {"rounds": ROUND_COLUMNS, "demonstrations": DEMONSTRATION_COLUMNS}
+COLUMNS["interview"] = INTERVIEW_COLUMNS
+
+
+@dataclass(frozen=True)
+class StudyTables:
+    """The three tables of a study, and the files that could not be read (path, reason)."""
+
+    rounds: list[dict[str, Any]] = field(default_factory=list)
+    demonstrations: list[dict[str, Any]] = field(default_factory=list)
+    interview: list[dict[str, Any]] = field(default_factory=list)
+    sessions: int = 0
+    skipped: list[tuple[Path, str]] = field(default_factory=list)
+
+    def table(self, name: str) -> list[dict[str, Any]]:
+        """One table's rows by name ("rounds", "demonstrations" or "interview")."""
+        if name not in TABLES:
+            raise ValueError(f"unknown table {name!r}; the tables are {', '.join(TABLES)}")
+        return getattr(self, name)
+
+
+def session_files(folder: Path) -> list[Path]:
+    """The session files of a folder: `*.json`, not hidden (temporary files), by name."""
+    return sorted(
+        path for path in folder.glob("*.json") if not path.name.startswith(".") and path.is_file()
+    )
+
+
+def study_tables(folder: Path | str) -> StudyTables:
+    """Read every session file of `folder` into the three tables.
+
+    Raises `SessionError` only when the folder itself is missing or is not a folder.
+    """
+    folder = Path(folder).expanduser()
+    if not folder.is_dir():
+        raise SessionError(f"the sessions folder {folder} does not exist or is not a folder")
+    store = SessionStore(folder)
+    tables = StudyTables()
+    sessions = 0
+    for path in session_files(folder):
+        try:
+            session = store.load(path)
+        except SessionError as error:
+            reason = f"{error.field}: {error.problem}" if error.field else error.problem
+            tables.skipped.append((path, reason))
+            continue
+        except (OSError, ValueError) as error:
+            tables.skipped.append((path, str(error) or type(error).__name__))
+            continue
+        sessions += 1
+        tables.rounds.extend(round_rows(session))
+        tables.demonstrations.extend(demonstration_rows(session))
+        tables.interview.extend(interview_rows(session))
+    return StudyTables(
+        tables.rounds, tables.demonstrations, tables.interview, sessions, tables.skipped
+    )
+
+
+def _settings(session: Session) -> dict[str, Any]:
+    loop, world = session.loop, session.world
+    return {
+        "session_id": session.id,
+        "session_name": session.name,
+        "condition": session.condition,
+        "learner": getattr(loop, "learner", "paper"),
+        "explainer": session.explainer,
+        "sampling": loop.sampling,
+        "failure_weight": getattr(loop, "failure_weight", None),
+        "recency_weight": getattr(loop, "recency_weight", None),
+        "map_name": world.map_name,
+        "slip": world.slip,
+        "monster_start": str(world.monster_start),
+        "max_steps": world.max_steps,
+        "map_seed": world.map_seed,
+    }
+
+
+def round_rows(session: Session) -> list[dict[str, Any]]:
+    """One row per round of `session` (`ROUND_COLUMNS`)."""
+    settings = _settings(session)
+    return [{**settings, **_round_columns(record)} for record in session.rounds]
+
+
+def _round_columns(record: RoundRecord) -> dict[str, Any]:
+    row: dict[str, Any] = dict.fromkeys(ROUND_COLUMNS[len(_SETTINGS_COLUMNS) :])
+    weights = getattr(record, "training_weights", None) or None
+    row.update(
+        round=record.index,
+        seed=record.seed,
+        sample_seed=record.sample_seed,
+        training_games=len(record.training_set),
+        sampled_games=len(record.sampled_ids),
+        training_weight_total=float(sum(weights.values())) if weights else None,
+        training_seconds=record.training_seconds,
+        rating=record.rating,
+        choice=record.choice,
+        stages_done=";".join(record.stages_done),
+    )
+    if record.evaluation is not None:
+        row.update(record.evaluation.model_dump())
+    for summary in record.shap or ():
+        if summary.name in FEATURE_NAMES:
+            for stat in _SHAP_STATS:
+                row[f"shap_{summary.name}_{stat}"] = getattr(summary, stat)
+    explanation = record.explanation
+    if explanation is not None:
+        kinds = [check.kind for check in explanation.checks]
+        row.update(
+            explanation_backend=explanation.backend,
+            explanation_model=explanation.model,
+            explanation_answered_model=getattr(explanation, "answered_model", None),
+            explanation_temperature=getattr(explanation, "temperature", None),
+            explanation_seed=getattr(explanation, "sampling_seed", None),
+            fallbacks=int(explanation.fallback_from is not None),
+            fallback_from=explanation.fallback_from,
+            contradictions=kinds.count("contradiction"),
+            checks=len(kinds),
+        )
+    return row
+
+
+def demonstration_rows(session: Session) -> list[dict[str, Any]]:
+    """One row per game of `session` (`DEMONSTRATION_COLUMNS`)."""
+    trained: dict[str, list[str]] = {}
+    for record in session.rounds:
+        for demo_id in record.training_set:
+            trained.setdefault(demo_id, []).append(str(record.index))
+    return [
+        {
+            "session_id": session.id,
+            "condition": session.condition,
+            "learner": getattr(session.loop, "learner", "paper"),
+            "slip": session.world.slip,
+            "demonstration_id": demo.id,
+            "round": demo.round,
+            "source": demo.source,
+            "outcome": demo.outcome,
+            "length": demo.length,
+            "return": demo.return_,
+            "excluded": bool(getattr(demo, "excluded", False)),
+            "trained_in_rounds": ";".join(trained.get(demo.id, [])),
+            "created_at": demo.created_at,
+        }
+        for demo in session.demonstrations
+    ]
+
+
+def interview_rows(session: Session) -> list[dict[str, Any]]:
+    """One row per answered closing question (`INTERVIEW_COLUMNS`), in the questions' order."""
+    if session.interview is None:
+        return []
+    answers = session.interview.answers
+    return [
+        {
+            "session_id": session.id,
+            "condition": session.condition,
+            "question": key,
+            "wording": wording,
+            "answer": answers[key],
+            "completed_at": session.interview.completed_at,
+        }
+        for key, wording in INTERVIEW_QUESTIONS
+        if key in answers
+    ]
+
+
+def write_tables(
+    tables: StudyTables, out: Path | str, export_format: ExportFormat = "csv"
+) -> list[Path]:
+    """Write `rounds`, `demonstrations` and `interview` into the folder `out` (made if need be);
+    return the files written. Parquet raises `RuntimeError` when pyarrow is not installed."""
+    if export_format not in ("csv", "parquet"):
+        raise ValueError(f"format must be 'csv' or 'parquet', got {export_format!r}")
+    out = Path(out).expanduser()
+    writer = _write_csv if export_format == "csv" else _parquet_writer()
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in TABLES:
+        path = out / f"{name}.{export_format}"
+        writer(path, COLUMNS[name], tables.table(name))
+        written.append(path)
+    return written
+
+
+def _cell(value: Any) -> Any:
+    """A CSV cell: empty for None, and NaN/inf as pandas spells them (read back as floats)."""
+    if value is None:
+        return ""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return value
+
+
+def _write_csv(path: Path, columns: Sequence[str], rows: Iterable[dict[str, Any]]) -> None:
+    with path.open("w", newline="", encoding="utf-8") as stream:
+        writer = csv.DictWriter(stream, fieldnames=list(columns), extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({key: _cell(row.get(key)) for key in columns})
+
+
+def _parquet_writer() -> Any:
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError as error:
+        raise RuntimeError(
+            "Parquet needs pyarrow: pip install 'wumpus-tui[parquet]' (or use --format csv)"
+        ) from error
+
+    def write(path: Path, columns: Sequence[str], rows: Sequence[dict[str, Any]]) -> None:
+        data = {key: [row.get(key) for row in rows] for key in columns}
+        pq.write_table(pa.table({key: pa.array(values) for key, values in data.items()}), path)
+
+    return write
