@@ -16,6 +16,7 @@ from engine.explanation.llm import (
 )
 from engine.explanation.reply import response_schema
 from engine.explanation.settings import ExplainerSettings
+from engine.explanation.structured import ServiceReply
 
 SERVICE = "Gemini"
 KEY_VARIABLE = "GEMINI_API_KEY (or GOOGLE_API_KEY)"
@@ -24,7 +25,7 @@ KEY_VARIABLE = "GEMINI_API_KEY (or GOOGLE_API_KEY)"
 def gemini_request(settings: ExplainerSettings) -> Request:
     """A request function sending one prompt to Gemini with `settings`' key, model and URL."""
 
-    def request(prompt: str, timeout: float, feature_names: tuple[str, ...]) -> str | None:
+    def request(prompt: str, timeout: float, feature_names: tuple[str, ...]) -> ServiceReply:
         if settings.gemini_api_key is None:
             raise ServiceFailure(
                 f"No Gemini key is set. Put it in {KEY_VARIABLE}, or choose another explainer.",
@@ -44,12 +45,21 @@ def gemini_request(settings: ExplainerSettings) -> Request:
         config = types.GenerateContentConfig(
             response_mime_type="application/json",
             response_schema=response_schema(feature_names),
+            temperature=settings.temperature,
+            seed=settings.seed,
         )
         try:
             response = client.models.generate_content(
                 model=settings.gemini_model, contents=prompt, config=config
             )
-            return response.text
+            answered = getattr(response, "model_version", None)
+            record = {
+                "answered_model": answered if isinstance(answered, str) and answered else None,
+                "temperature": settings.temperature,
+                "sampling_seed": settings.seed,
+                "response_format": "response_schema",
+            }
+            return ServiceReply(response.text, record)
         except errors.APIError as error:
             headers = getattr(error.response, "headers", None)
             raise failure_for_status(SERVICE, error.code, headers, KEY_VARIABLE) from None

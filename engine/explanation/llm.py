@@ -20,6 +20,7 @@ from engine.explanation.context import ExplanationContext, build_prompt
 from engine.explanation.offline import offline_explanation
 from engine.explanation.reply import MalformedReply, parse_reply
 from engine.explanation.settings import ExplainerSettings
+from engine.explanation.structured import ServiceReply
 from engine.explanation.types import Backend, Check, Explanation
 
 logger = logging.getLogger(__name__)
@@ -41,8 +42,9 @@ class ServiceFailure(Exception):
         self.retry_after = retry_after
 
 
-Request = Callable[[str, float, tuple[str, ...]], "str | None"]
-"""Send (prompt, timeout in seconds, feature names); return the reply text or raise
+Request = Callable[[str, float, tuple[str, ...]], "str | ServiceReply | None"]
+"""Send (prompt, timeout in seconds, feature names); return the reply text (or a
+`ServiceReply`: the text and what the explanation records about the request) or raise
 ServiceFailure. The names let a backend build its response schema."""
 
 
@@ -217,6 +219,9 @@ class LLMExplainer:
                 attempt += 1
                 continue
             raise_if_stopped(should_stop)
+            record: dict = {}
+            if isinstance(text, ServiceReply):  # issue 14: how it was asked, who answered
+                text, record = text.text, text.record
             try:
                 explanation = parse_reply(
                     text,
@@ -232,4 +237,4 @@ class LLMExplainer:
                     f"The reply from {service} could not be used: {malformed}.",
                 )
             checks = check_explanation(explanation, context.summary)
-            return explanation.model_copy(update={"checks": checks})
+            return explanation.model_copy(update={"checks": checks, **record})

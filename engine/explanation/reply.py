@@ -9,14 +9,27 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Sequence
-from typing import Any, get_args
+from typing import Any
 
-from engine.attribution.types import Effect
-from engine.explanation.types import Assessment, Backend, Change, Explanation, Recommendation
+from engine.explanation.structured import (
+    ASSESSMENTS,
+    CHANGES,
+    EFFECTS,
+    InvalidReply,
+    gemini_response_schema,
+    validate_reply,
+)
+from engine.explanation.types import Backend, Explanation
 
-EFFECTS: tuple[str, ...] = get_args(Effect)
-ASSESSMENTS: tuple[str, ...] = get_args(Assessment)
-CHANGES: tuple[str, ...] = get_args(Change)
+__all__ = [
+    "ASSESSMENTS",
+    "CHANGES",
+    "EFFECTS",
+    "MalformedReply",
+    "extract_json_object",
+    "parse_reply",
+    "response_schema",
+]
 _FENCE_RE = re.compile(r"```(?:json|JSON)?\s*(.*?)```", re.DOTALL)
 
 
@@ -45,119 +58,33 @@ def extract_json_object(text: str) -> dict[str, Any]:
     raise MalformedReply("the reply is not a JSON object")
 
 
-def _label(value: object, allowed: Sequence[str]) -> str | None:
-    """`value` normalised to one of `allowed` ("Rises " -> "rises"), or None."""
-    if not isinstance(value, str):
-        return None
-    word = value.strip().lower().replace(" ", "_").replace("-", "_")
-    return word if word in allowed else None
-
-
-def _mapping(raw: object, names: Sequence[str], allowed: Sequence[str]) -> dict[str, str]:
-    """The valid `feature -> label` entries of `raw` (unknown features and labels dropped)."""
-    if not isinstance(raw, dict):
-        return {}
-    out: dict[str, str] = {}
-    for key, value in raw.items():
-        label = _label(value, allowed)
-        if key in names and label is not None:
-            out[key] = label
-    return out
-
-
-def _recommendations(raw: object, names: Sequence[str]) -> tuple[Recommendation, ...]:
-    """The valid recommendations of `raw`, at most one per feature, in the reply's order."""
-    out: list[Recommendation] = []
-    seen: set[str] = set()
-    for item in raw if isinstance(raw, list) else []:
-        if not isinstance(item, dict):
-            continue
-        feature, change = item.get("feature"), _label(item.get("change"), CHANGES)
-        advice = item.get("advice")
-        if feature not in names or feature in seen or change is None:
-            continue
-        if not isinstance(advice, str) or not advice.strip():
-            continue
-        seen.add(feature)
-        out.append(Recommendation(feature=feature, change=change, advice=advice.strip()))
-    return tuple(out)
-
-
 def parse_reply(
     text: str | None, *, backend: Backend, model: str, feature_names: Sequence[str]
 ) -> Explanation:
     """The `Explanation` in an LLM's reply `text` (checks not yet run).
 
-    The structured part needs a non-empty `markdown`, an `effects` object with at least one
+    The reply model (`engine.explanation.structured`) validates it, whether the service
+    followed the schema or not: a non-empty `markdown`, an `effects` object with at least one
     valid entry and a `recommendations` list; anything less raises `MalformedReply`.
     """
     if text is None or not text.strip():
         raise MalformedReply("the reply was empty")
-    data = extract_json_object(text)
-    markdown = data.get("markdown")
-    if not isinstance(markdown, str) or not markdown.strip():
-        raise MalformedReply("the reply has no explanation text ('markdown')")
-    effects = _mapping(data.get("effects"), feature_names, EFFECTS)
-    if not effects:
-        raise MalformedReply("the reply does not say how each feature acts ('effects')")
-    if not isinstance(data.get("recommendations"), list):
-        raise MalformedReply("the reply has no list of recommendations")
-    importance_raw = data.get("importance")
-    importance = None
-    if isinstance(importance_raw, list):
-        importance = tuple(dict.fromkeys(n for n in importance_raw if n in feature_names))
+    try:
+        reply = validate_reply(extract_json_object(text), feature_names)
+    except InvalidReply as invalid:
+        raise MalformedReply(str(invalid)) from None
     return Explanation(
         backend=backend,
         model=model,
-        markdown=markdown.strip(),
-        effects=effects,  # type: ignore[arg-type]
-        assessments=_mapping(data.get("assessments"), feature_names, ASSESSMENTS),  # type: ignore[arg-type]
-        recommendations=_recommendations(data.get("recommendations"), feature_names),
-        importance=importance or None,
+        markdown=reply.markdown,
+        effects=reply.effects,  # type: ignore[arg-type]
+        assessments=reply.assessments,  # type: ignore[arg-type]
+        recommendations=reply.recommendations,
+        importance=reply.importance,
     )
 
 
 def response_schema(feature_names: Sequence[str]) -> dict[str, Any]:
-    """The reply's schema in Gemini's OpenAPI subset (upper-case types, enums, ordering)."""
-
-    def labels(allowed: Sequence[str]) -> dict[str, Any]:
-        return {
-            "type": "OBJECT",
-            "properties": {n: {"type": "STRING", "enum": list(allowed)} for n in feature_names},
-            "required": list(feature_names),
-            "property_ordering": list(feature_names),
-        }
-
-    return {
-        "type": "OBJECT",
-        "properties": {
-            "markdown": {"type": "STRING"},
-            "effects": labels(EFFECTS),
-            "assessments": labels(ASSESSMENTS),
-            "recommendations": {
-                "type": "ARRAY",
-                "items": {
-                    "type": "OBJECT",
-                    "properties": {
-                        "feature": {"type": "STRING", "enum": list(feature_names)},
-                        "change": {"type": "STRING", "enum": list(CHANGES)},
-                        "advice": {"type": "STRING"},
-                    },
-                    "required": ["feature", "change", "advice"],
-                    "property_ordering": ["feature", "change", "advice"],
-                },
-            },
-            "importance": {
-                "type": "ARRAY",
-                "items": {"type": "STRING", "enum": list(feature_names)},
-            },
-        },
-        "required": ["markdown", "effects", "assessments", "recommendations"],
-        "property_ordering": [
-            "markdown",
-            "effects",
-            "assessments",
-            "recommendations",
-            "importance",
-        ],
-    }
+    """The reply's schema in Gemini's OpenAPI subset (upper-case types, enums, ordering),
+    built from the same reply model that OpenAI's `response_format` comes from."""
+    return gemini_response_schema(feature_names)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import get_args
+from typing import Any, get_args
 
 from engine.explanation.types import Backend
 
@@ -96,6 +96,10 @@ class ExplainerSettings:
     backoff: float = 0.5
     retry_after_cap: float = RETRY_AFTER_CAP_SECONDS
     total_budget: float = TOTAL_BUDGET_SECONDS
+    temperature: float | None = None
+    """Sampling temperature sent to the LLM (None: the service's default, nothing sent)."""
+    seed: int | None = None
+    """Sampling seed sent where the API has one (OpenAI-compatible); None: nothing sent."""
 
     def __post_init__(self) -> None:
         """Check the bounds of DESIGN §8 (why: a wrong setting must fail at start, clearly)."""
@@ -113,6 +117,8 @@ class ExplainerSettings:
             )
         if self.backoff < 0 or self.retry_after_cap < 0 or not self.total_budget > 0:
             raise ValueError("backoff and retry_after_cap must be >= 0 and total_budget > 0")
+        if self.temperature is not None and not 0 <= self.temperature <= 2:
+            raise ValueError(f"the LLM temperature must be in [0, 2], got {self.temperature}")
 
     @property
     def model_name(self) -> str:
@@ -164,4 +170,18 @@ class ExplainerSettings:
             or DEFAULT_OPENAI_MODEL,
             openai_api_key=_key(environ, "OPENAI_API_KEY"),
             timeout=timeout,
+            temperature=_number(environ, "WUMPUS_TUI_LLM_TEMPERATURE", float),
+            seed=_number(environ, "WUMPUS_TUI_LLM_SEED", int),
         )
+
+
+def _number(environ: Mapping[str, str], name: str, kind: type) -> Any:
+    """A numeric variable (`kind` float or int), None when unset; ValueError naming it."""
+    raw = _text(environ, name, None)
+    if raw is None:
+        return None
+    try:
+        return kind(raw)
+    except ValueError:
+        what = "a number" if kind is float else "a whole number"
+        raise ValueError(f"{name} must be {what}, got {raw!r}") from None

@@ -55,3 +55,19 @@ class Explanation(BaseModel):
     fallback_from: Backend | None = Field(
         default=None, description="set when this offline text replaced a failed LLM reply"
     )
+    answered_model: str | None = Field(
+        default=None,
+        description="the model name the service answered with (it may differ from `model`, "
+        "e.g. a dated version or an alias resolved); None for the offline explainer",
+    )
+    temperature: float | None = Field(
+        default=None, description="the sampling temperature sent; None: the service's default"
+    )
+    sampling_seed: int | None = Field(
+        default=None, description="the sampling seed sent (OpenAI-compatible servers); None: none"
+    )
+    response_format: str | None = Field(
+        default=None,
+        description="how the structured reply was asked for: 'json_schema', 'json_object' or "
+        "'text' (OpenAI-compatible), 'response_schema' (Gemini); None for the offline explainer",
+    )

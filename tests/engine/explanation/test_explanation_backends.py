@@ -88,7 +88,7 @@ def test_request_carries_prompt_and_key_only_in_header(
     else:
         assert sent.path == "/v1/chat/completions"
         assert headers["authorization"] == f"Bearer {KEY}"
-        assert json.loads(body)["response_format"] == {"type": "json_object"}
+        assert json.loads(body)["response_format"]["type"] == "json_schema"  # issue 14
         others = {k: v for k, v in headers.items() if k != "authorization"}
     assert KEY not in sent.path and KEY not in body and KEY not in json.dumps(others)
 
