@@ -51,6 +51,9 @@ _EXPORTS = {
     "IRLSettings": "engine.irl",
     "LearnedReward": "engine.irl",
     "attribute_reward": "engine.attribution",
+    "visited_states": "engine.attribution",
+    "Trajectory": "engine.trajectories",
+    "to_trajectories": "engine.trajectories",
     "Session": "engine.session",
 }
 

@@ -63,18 +63,37 @@ class Attribution:
                 return item
         raise ValueError(f"no feature named {name!r}; features are {self.feature_names}")
 
-    def to_shap_explanation(self) -> shap.Explanation:
+    def to_shap_explanation(self, *, weighted: bool = False) -> shap.Explanation:
         """The values as a `shap.Explanation`, so that `shap.plots.*` draw them.
+
+        The rows are the distinct visited states, and shap has no sample weights: its bar and
+        beeswarm plots weigh every state once, so their mean |phi| differs from the
+        `summary` (and the app), which weighs each state by its visit count. Pass
+        `weighted=True` to repeat each row `weights[i]` times (visit counts are whole
+        numbers): `shap.plots.bar` then shows exactly `summary`'s mean |phi|. With other
+        weights, use them directly, e.g. `np.average(abs(values), weights=weights, axis=0)`.
+        `instance_names` are the rows' joint state ids when known.
 
         shap is imported here, not at module level, to keep `import engine` fast.
         """
         import shap
 
+        index = np.arange(len(self.values))
+        if weighted:
+            counts = np.rint(self.weights)
+            if not np.allclose(counts, self.weights) or (counts < 1).any():
+                raise ValueError(
+                    "weighted=True repeats rows by their visit counts, which must be whole "
+                    "numbers >= 1; weigh these rows with np.average(..., weights=weights)"
+                )
+            index = np.repeat(index, counts.astype(np.int64))
+        names = None if self.row_states is None else [f"s{s}" for s in self.row_states[index]]
         return shap.Explanation(
-            values=self.values.copy(),
-            base_values=np.full(len(self.values), self.base_value),
-            data=self.data.copy(),
+            values=self.values[index].copy(),
+            base_values=np.full(len(index), self.base_value),
+            data=self.data[index].copy(),
             feature_names=list(self.feature_names),
+            instance_names=names,
         )
 
 
