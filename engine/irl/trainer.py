@@ -28,6 +28,7 @@ from engine.irl.reward_shape import terminal_rows
 from engine.irl.settings import IRLSettings
 from engine.irl.soft_vi import (
     Dynamics,
+    SoftValues,
     demonstration_horizon,
     dual_objective,
     empirical_visitation,
@@ -223,6 +224,21 @@ def learn_reward(
     )
 
 
+def dual_gradient(problem: IRLProblem, values: SoftValues) -> np.ndarray:
+    """The gradient of the dual per unit weight, `∂(g / W) / ∂r(s)`, shape `(S,)`.
+
+    `Σ_i w_i c_i / Σ_i w_i − Σ_t D_t`: the weighted empirical visitation minus the expected
+    visitation of the soft policy of `values` from the start distribution (DESIGN §5). The
+    trainer ascends exactly this; a test checks it against finite differences of the dual.
+    """
+    expected = expected_visitation(
+        policy=values.policy,
+        transitions=problem.dynamics,
+        start_distribution=problem.model.start_distribution,
+    ).sum(axis=0)
+    return problem.counts / problem.total_weight - expected
+
+
 def _train(
     problem: IRLProblem,
     network: object,
@@ -242,7 +258,6 @@ def _train(
         fused=True,
     )
     n = problem.total_weight
-    empirical = problem.counts / n
     shape = settings.shape
     terminal_t = torch.from_numpy(problem.terminal)
     ordinary = ~model.terminal[:-1]  # the non-terminal, non-absorbing states
@@ -288,12 +303,7 @@ def _train(
             last_report = now
         if done:
             return curve, reward.copy(), values.q[0]
-        expected = expected_visitation(
-            policy=values.policy,
-            transitions=problem.dynamics,
-            start_distribution=model.start_distribution,
-        ).sum(axis=0)
-        gradient = torch.from_numpy(empirical[:-1] - expected[:-1])
+        gradient = torch.from_numpy(dual_gradient(problem, values)[:-1])
         optimizer.zero_grad(set_to_none=True)
         surrogate = -(live_reward * gradient).sum()
         if settings.reward_spread:
