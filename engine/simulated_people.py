@@ -29,7 +29,7 @@ class Person:
     Args:
         wrong_key_rate: share of steps on which another key than the meant one is pressed.
         careless_share: share of games played straight for the goal, ignoring the monster.
-        hesitation: chance, on each step at an edge with the monster within 2 steps, of
+        hesitation: chance, on each step at an edge with the monster 2 steps away, of
             waiting a turn (walking into the edge) on top of what the plan does.
         stalled_games: how many of the games (the first ones) are left standing at the
             start until the step limit runs out.
@@ -98,7 +98,7 @@ def play_like_a_person(
         wait = _edge_wait(config, agent)
         if (stalled and wait is not None) or (
             wait is not None
-            and _distance(config, agent, monster) <= 2
+            and _distance(config, agent, monster) == 2
             and rng.random() < person.hesitation
         ):
             meant = wait
