@@ -1,10 +1,13 @@
-"""Benchmark of reward learning (issue 3): time to the default stopping rule, per map.
+"""Benchmark of reward learning (issues 3 and 11): time of one `learn_reward`, per map.
 
-Prints one table: seconds of one `learn_reward`, iterations, ms per iteration, and the
-cost of one soft-VI + visitation pass against a plain dense-numpy baseline of the same
-update (einsum over `P[s, a, s']` and scipy's logsumexp), measured in the same run.
-Run: `python benchmarks/bench_irl.py`. Targets: 4x4 ≤ 0.3 s (simulators' horizon) and
-≤ 1 s with a 100-step demonstration; 8x8 ≤ 1 s; 16x16 ≤ 3 s.
+Prints one table: seconds of one `learn_reward` with the default (`people`) learner and the
+loop's weights, iterations, ms per iteration, the learned policy's exact win rate and
+timeout rate beside the optimum (so speed is never bought with an agent that stands still),
+the `paper` learner's seconds and win rate on the same games, and the cost of one soft-VI +
+visitation pass against a plain dense-numpy baseline of the same update (einsum over
+`P[s, a, s']` and scipy's logsumexp), measured in the same run.
+Run: `python -m benchmarks.run irl`. Targets: 4x4 ≤ 0.3 s (simulators' horizon) and
+≤ 1 s with a 100-step demonstration; 8x8 ≤ 1 s; 16x16 ≤ 3 s (slip 0.1).
 """
 
 from __future__ import annotations
@@ -18,6 +21,8 @@ from engine.irl import learn_reward
 from engine.irl.settings import IRLSettings
 from engine.irl.soft_vi import expected_visitation, soft_value_iteration
 from engine.irl.trainer import build_problem
+from engine.loop.weights import demonstration_weights
+from engine.planning import exact_evaluation, optimal_policy
 from engine.simulation import play_episode, simulate_demonstrations
 from engine.world.config import WorldConfig
 
@@ -71,9 +76,13 @@ def _time(fn, repeats: int) -> float:
 
 
 def run_case(name: str, config: WorldConfig, demos: list) -> dict:
-    """One learn_reward to the default stopping rule, and the pass-level comparison."""
+    """One learn_reward of each learner, their exact results, and the pass-level comparison."""
     learn_reward(config, demos[:2], settings=IRLSettings(max_iterations=2, min_iterations=0))
-    learned = learn_reward(config, demos, seed=0)
+    weights = demonstration_weights(demos, round_index=0)
+    learned = learn_reward(config, demos, seed=0, weights=[weights[d.id] for d in demos])
+    paper = learn_reward(config, demos, seed=0, settings=IRLSettings.paper())
+    result = exact_evaluation(config, learned.policy)
+    optimum = exact_evaluation(config, optimal_policy(config)).win_rate
     problem = build_problem(config, demos, IRLSettings())
     reward = np.append(learned.state_reward, 0.0)
     ours = _time(lambda: our_pass(problem, reward), 20)
@@ -95,6 +104,11 @@ def run_case(name: str, config: WorldConfig, demos: list) -> dict:
         "seconds": learned.seconds,
         "iterations": learned.iterations,
         "ms/iter": 1e3 * learned.seconds / learned.iterations,
+        "win": result.win_rate,
+        "timeout": result.timeout_rate,
+        "optimum": optimum,
+        "paper s": paper.seconds,
+        "paper win": exact_evaluation(config, paper.policy).win_rate,
         "pass ms": 1e3 * ours,
         "baseline pass ms": 1e3 * baseline,
         "speed-up": baseline / ours,
@@ -106,21 +120,17 @@ def main() -> None:
     rows = []
     small = WorldConfig()
     demos = simulate_demonstrations(small, "optimal", 15, 0)
-    rows.append(run_case("4x4, 15 optimal", small, demos))
-    rows.append(
-        run_case("4x4, 14 + one 100-step", small, [*demos[:14], staying_demonstration(small)])
-    )
+    rows.append(run_case("4x4 15 opt", small, demos))
+    rows.append(run_case("4x4 +100st", small, [*demos[:14], staying_demonstration(small)]))
     for map_name in ("8x8", "16x16"):
-        config = WorldConfig(map_name=map_name)
+        config = WorldConfig(map_name=map_name, slip=0.1)
         rows.append(
-            run_case(
-                f"{map_name}, 15 optimal", config, simulate_demonstrations(config, "optimal", 15, 0)
-            )
+            run_case(f"{map_name} s.1", config, simulate_demonstrations(config, "optimal", 15, 0))
         )
     header = list(rows[0])
-    print(" | ".join(f"{h:>16}" for h in header))
+    print(" | ".join(f"{h:>9}" for h in header))
     for row in rows:
-        cells = [f"{v:>16.3f}" if isinstance(v, float) else f"{v!s:>16}" for v in row.values()]
+        cells = [f"{v:>9.3f}" if isinstance(v, float) else f"{v!s:>9}" for v in row.values()]
         print(" | ".join(cells))
 
 

@@ -58,10 +58,10 @@ def test_on_a_persons_games_the_paper_learner_stands_still_and_people_does_not()
     assert not IRLSettings.paper().time_never_pays and IRLSettings().time_never_pays
     config = WorldConfig()
     games = simulate_people(config, 15, 0, person=Person(stalled_games=1))
-    paper = learn_reward(config, games, seed=1, settings=IRLSettings.paper())
+    paper = learn_reward(config, games, seed=0, settings=IRLSettings.paper())
     assert exact_evaluation(config, paper.policy).timeout_rate == pytest.approx(1.0)
     weights = demonstration_weights(games, round_index=0)
-    people = learn_reward(config, games, seed=1, weights=[weights[g.id] for g in games])
+    people = learn_reward(config, games, seed=0, weights=[weights[g.id] for g in games])
     result = exact_evaluation(config, people.policy)
     assert result.timeout_rate < 1e-9 and result.win_rate > 0.8
 
