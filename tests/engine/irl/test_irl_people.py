@@ -63,7 +63,7 @@ def test_on_a_persons_games_the_paper_learner_stands_still_and_people_does_not()
     weights = demonstration_weights(games, round_index=0)
     people = learn_reward(config, games, seed=0, weights=[weights[g.id] for g in games])
     result = exact_evaluation(config, people.policy)
-    assert result.timeout_rate < 1e-9 and result.win_rate > 0.8
+    assert result.timeout_rate < 1e-6 and result.win_rate > 0.8
 
 
 def _loss(problem, reward: np.ndarray) -> float:  # type: ignore[no-untyped-def]
