@@ -35,7 +35,11 @@ class IRLSettings:
             and the plan learned from it loops or takes risks. With it, what sets the
             states apart is what ends a game (goal, hole, monster) and the cost of time,
             which is what the demonstrations show. 0 turns it off.
-        max_iterations: hard cap on Adam steps.
+        max_iterations: hard cap on Adam steps. The `people` learner runs a fixed budget of
+            100 (`min_iterations` equal): the plateau rule below never fired before the cap
+            in any run measured on 4x4, 8x8 and 16x16 (issue 11), so "converged" meant
+            nothing; 100 steps learn as well as 150 (mixtures of careful and naive games,
+            seeds 0-4, exact) at two thirds of the time. The paper learner keeps 150.
         min_iterations: never stop before this many steps (the loss barely moves at first).
         tolerance: the stopping rule's threshold on the loss improvement (per unit of
             horizon, i.e. the loss divided by T + 1).
@@ -57,7 +61,7 @@ class IRLSettings:
     weight_decay: float = 1e-3
     reward_bound: float = 60.0
     reward_spread: float = 0.1
-    max_iterations: int = 150
+    max_iterations: int = 100
     min_iterations: int = 100
     tolerance: float = 1e-4
     patience: int = 30
@@ -71,7 +75,7 @@ class IRLSettings:
     def paper(cls, **changes: Any) -> IRLSettings:
         """The paper's learner as the first version shipped it: free-sign reward, and the
         plateau stopping rule (the `paper` learner reproduces its figures bit for bit)."""
-        return replace(cls(time_never_pays=False), **changes)
+        return replace(cls(time_never_pays=False, max_iterations=150), **changes)
 
     def __post_init__(self) -> None:
         for name in ("hidden_size", "max_iterations", "patience"):
