@@ -1,8 +1,9 @@
 """The learning targets of DESIGN §5 and the follow-the-teacher check (issue 3).
 
-Each run is at most 150 iterations on the 4x4 world, so the nine target runs take a few
-seconds together. Measured with the defaults (seeds 0, 1, 2): 1.00 / 0.75 / 0.61 at slip
-0 / 0.1 / 0.2, against targets 0.95 / 0.59 / 0.45 (optimum 1.00 / 0.79 / 0.60).
+Each run is 100 iterations on the 4x4 world, so the nine target runs take a few seconds
+together. Measured with the defaults, the people learner (seeds 0, 1, 2): 1.00 / 0.70 /
+0.57 at slip 0 / 0.1 / 0.2, against targets 0.95 / 0.59 / 0.45 (optimum 1.00 / 0.79 /
+0.60); the paper learner measured 1.00 / 0.75 / 0.61.
 """
 
 from __future__ import annotations
