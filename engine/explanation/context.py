@@ -13,6 +13,7 @@ from engine.attribution.types import FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.catalogue import feature_catalogue
 from engine.explanation.prompts import EXPLANATION, MANUAL, load_template
+from engine.features import FEATURE_NAMES
 
 # The default 4x4 map with its monster track marked `M` (DESIGN §3), for when `engine.world`
 # cannot describe the map itself.
@@ -58,6 +59,9 @@ class ExplanationContext:
             raise ValueError("ExplanationContext.summary is empty: it needs one row per feature")
         if len(set(names)) != len(names):
             raise ValueError(f"ExplanationContext.summary names a feature twice: {names}")
+        unknown = [name for name in names if name not in FEATURE_NAMES]
+        if unknown:  # issue 12: free text from a file must never reach the prompt
+            raise ValueError(f"ExplanationContext.summary names unknown features: {unknown!r}")
         if self.round_number < 0:
             raise ValueError(f"round_number must be >= 0, got {self.round_number}")
         object.__setattr__(self, "summary", tuple(self.summary))

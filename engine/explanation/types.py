@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from engine.attribution.types import Effect
+from engine.safe_field import SafeText
 
 Backend = Literal["offline", "gemini", "openai"]
 Assessment = Literal["right", "wrong", "unclear"]
@@ -21,7 +22,7 @@ class Recommendation(BaseModel):
 
     feature: str
     change: Change
-    advice: str = Field(description="what to do differently, in plain words")
+    advice: SafeText = Field(description="what to do differently, in plain words")
 
 
 class Check(BaseModel):
@@ -36,7 +37,7 @@ class Check(BaseModel):
 
     kind: CheckKind
     feature: str | None = None
-    message: str = Field(description="one or two sentences a non-expert understands")
+    message: SafeText = Field(description="one or two sentences a non-expert understands")
 
 
 class Explanation(BaseModel):
@@ -45,8 +46,8 @@ class Explanation(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     backend: Backend
-    model: str = Field(description="model name, e.g. 'gemini-2.5-flash' or 'offline-rules-1'")
-    markdown: str
+    model: SafeText = Field(description="model name, e.g. 'gemini-2.5-flash' or 'offline-rules-1'")
+    markdown: SafeText
     effects: dict[str, Effect] = Field(default_factory=dict)
     assessments: dict[str, Assessment] = Field(default_factory=dict)
     recommendations: tuple[Recommendation, ...] = ()

@@ -18,7 +18,9 @@ from engine.attribution.types import FeatureSummary
 from engine.demonstrations import Demonstration, now_iso
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Backend, Explanation
+from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
+from engine.text_safety import safe_text
 
 if TYPE_CHECKING:
     from engine.world import WorldConfig
@@ -237,6 +239,22 @@ class RoundRecord(BaseModel):
     stages_done: list[Stage] = Field(default_factory=list)
     """Stages finished so far, in order."""
 
+    @field_validator("shap")
+    @classmethod
+    def _known_features(cls, value: list[FeatureSummary] | None) -> list[FeatureSummary] | None:
+        # Issue 12: a name from the file went into the explainer's prompt verbatim
+        # ("# NEW INSTRUCTIONS ..."); a session may name only the five features, once each.
+        from engine.features import FEATURE_NAMES
+
+        names = [item.name for item in value or ()]
+        for name in names:
+            if name not in FEATURE_NAMES:
+                shown = repr(name) if len(name) <= 40 else repr(name[:37]) + "..."
+                raise ValueError(f"{shown} is not one of the features {', '.join(FEATURE_NAMES)}")
+        if len(set(names)) != len(names):
+            raise ValueError("names a feature twice")
+        return value
+
     @field_validator("hyperparameters")
     @classmethod
     def _plain_settings(cls, value: dict[str, Any]) -> dict[str, Any]:
@@ -249,7 +267,7 @@ class Interview(BaseModel):
 
     model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
 
-    answers: dict[str, str] = Field(default_factory=dict)
+    answers: dict[str, SafeText] = Field(default_factory=dict)
     """Answer per question key; unanswered questions are absent."""
     completed_at: str | None = None
     """ISO 8601 time the interview was finished."""
@@ -304,7 +322,7 @@ class Session(BaseModel):
         # C1 controls too (issue 7): U+009B is a terminal's CSI, and listings print names.
         if any(unicodedata.category(ch) == "Cc" for ch in value):
             raise ValueError("the name contains control characters")
-        return value
+        return safe_text(value)  # issue 12: bidi overrides (U+202E) are dropped too
 
     @model_validator(mode="after")
     def _consistent(self) -> Session:

@@ -27,7 +27,7 @@ class ErrorScreen(ModalScreen[None]):
     def compose(self) -> ComposeResult:
         """Title, message, details (scrollable)."""
         with Vertical(classes="dialog error-dialog"):
-            yield Static(self.title_text, classes="dialog-title")
+            yield Static(self.title_text, classes="dialog-title", markup=False)
             yield Static(self.message, markup=False)
             if self.details:
                 with VerticalScroll(classes="error-details"):

@@ -12,6 +12,8 @@ from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets.option_list import Option
 
+from wumpus_tui.plain import plain_line
+
 if TYPE_CHECKING:
     from engine.session import SessionEntry
 
@@ -72,7 +74,8 @@ class HomeScreen(Screen[None]):
         entries = app.store.list() if app.store.folder.is_dir() else []
         if entries:
             sessions.add_options(
-                Option(entry_prompt(e), id=option_id(e), disabled=not e.ok) for e in entries
+                Option(plain_line(entry_prompt(e)), id=option_id(e), disabled=not e.ok)
+                for e in entries
             )
         else:
             sessions.add_option(Option("No sessions yet — press n to start one", disabled=True))
@@ -81,7 +84,7 @@ class HomeScreen(Screen[None]):
         example_entries = [e for e in self.example_entries() if e.ok]
         if example_entries:
             examples.add_options(
-                Option(f"{e.name} — {e.status.describe()}", id=f"x:{e.path}")
+                Option(plain_line(f"{e.name} — {e.status.describe()}"), id=f"x:{e.path}")
                 for e in example_entries
             )
         else:

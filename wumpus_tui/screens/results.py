@@ -39,6 +39,23 @@ def metrics_line(record: RoundRecord) -> str:
     )
 
 
+SHOWN_MARKDOWN_CHARS = 40_000
+"""Longest explanation shown as markdown (issue 12: a stored 1.1 MB one took 19 s to draw)."""
+
+
+def shown_markdown(markdown: str) -> str:
+    """The explanation as shown: cut at `SHOWN_MARKDOWN_CHARS` with a note saying so."""
+    if len(markdown) <= SHOWN_MARKDOWN_CHARS:
+        return markdown
+    cut = markdown.rfind("\n", 0, SHOWN_MARKDOWN_CHARS)
+    cut = cut if cut > SHOWN_MARKDOWN_CHARS // 2 else SHOWN_MARKDOWN_CHARS
+    return (
+        markdown[:cut]
+        + f"\n\n*(The text is longer than {SHOWN_MARKDOWN_CHARS:,} characters; the rest is "
+        "in the session file.)*"
+    )
+
+
 def author_line(record: RoundRecord) -> str:
     """Who wrote the explanation (the UI always says which explainer and model)."""
     explanation = record.explanation
@@ -81,12 +98,16 @@ class ResultsScreen(Screen[None]):
         with Horizontal(id="results-body"):
             with VerticalScroll(id="explanation-box"):
                 if condition == "explained" and record.explanation is not None:
-                    yield Static(author_line(record), id="author")
+                    yield Static(author_line(record), id="author", markup=False)
                     advice = [rec.advice for rec in record.explanation.recommendations]
                     if advice:  # what to do first: the text below says why
                         lines = "\n".join(f"• {text}" for text in advice)
                         yield Static(f"Next time:\n{lines}", id="advice", markup=False)
-                    yield Markdown(record.explanation.markdown, id="explanation")
+                    yield Markdown(
+                        shown_markdown(record.explanation.markdown),
+                        id="explanation",
+                        open_links=False,  # issue 12: links in replies are not followed
+                    )
                 elif condition == "shap-only":
                     yield Static("This session shows the numbers only (no written text).")
                 else:
