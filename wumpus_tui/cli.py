@@ -208,11 +208,12 @@ def explainer_settings(choice: str | None):  # -> ExplainerSettings (imported la
 def run_tui(args: argparse.Namespace) -> int:
     """Start the app; with `--session`, check the file first (never start on a bad one)."""
     explainer = explainer_settings(None)
-    if args.session is not None:
+    if args.sessions_dir is not None or args.session is not None:
         from engine.session import SessionStore
 
-        store = SessionStore(args.sessions_dir)
-        store.load(store.resolve(args.session))  # raises SessionError naming the file
+        store = SessionStore(args.sessions_dir)  # issue 12: a folder name no system accepts
+        if args.session is not None:
+            store.load(store.resolve(args.session))  # raises SessionError naming the file
     try:
         from wumpus_tui.app import run_app
     except ImportError as error:

@@ -7,6 +7,7 @@ imports what it needs when it runs. Results go to stdout, progress and errors to
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -269,6 +270,7 @@ def run_sessions_command(args: argparse.Namespace) -> int:
     store = SessionStore(getattr(args, "sessions_dir", None))
     if store.folder.exists() and not store.folder.is_dir():
         raise ValueError(f"--sessions-dir {store.folder}: this is a file, not a folder")
+    _print_anything()
     entries = store.list()
     if args.json:
         print(
@@ -306,6 +308,19 @@ def run_sessions_command(args: argparse.Namespace) -> int:
             print(f"  {printable(entry.path.name)}")
             print(_indented(f"unreadable: {entry.error}"))
     return 0
+
+
+def _print_anything() -> None:
+    """Let stdout print every character, in any encoding (issue 12).
+
+    Why: a file name that is not UTF-8 (kept by Python as a lone surrogate) or a name a
+    Latin-1 terminal cannot show stopped the listing part-way with UnicodeEncodeError; such
+    characters now print as backslash escapes instead.
+    """
+    reconfigure = getattr(sys.stdout, "reconfigure", None)
+    if reconfigure is not None:
+        with contextlib.suppress(ValueError, OSError):
+            reconfigure(errors="backslashreplace")
 
 
 def _handle(path: Path) -> str:

@@ -182,8 +182,9 @@ def simulate_session(
     save: Callable[[Session], object] = lambda _snapshot: None  # noqa: E731
     if settings.sessions_dir is not None:
         from engine.session import SessionStore
+        from engine.session.locked_save import LockedSaver
 
-        save = SessionStore(settings.sessions_dir).save
+        save = LockedSaver(SessionStore(settings.sessions_dir))  # issue 12: under the lock
     options = RoundOptions(
         irl_settings=settings.irl_settings,
         exact_evaluation=settings.exact_evaluation,

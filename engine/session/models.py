@@ -123,6 +123,12 @@ class WorldSettings(BaseModel):
                 f"monster_start {start} is outside the {self.map_name} map "
                 f"(cells 0 to {self.ncells - 1})"
             )
+        # Issue 12: one validation. What the world itself refuses ('4x5', '65x65', a monster
+        # start off the track) is refused here too, so a file never loads and then crashes.
+        try:
+            self.to_config()
+        except ValueError as error:
+            raise ValueError(str(error)) from None
         return self
 
     @property

@@ -20,14 +20,23 @@ MIN_SECRET_LENGTH = 8
 REDACTED = "[redacted]"
 
 
+def secret_forms(value: str) -> set[str]:
+    """Every form in which a secret `value` may be echoed: as set, trimmed (what the settings
+    and the SDKs send, issue 12: `GEMINI_API_KEY=' sk-...'`), and URL-quoted."""
+    from urllib.parse import quote
+
+    forms = {value, value.strip()}
+    forms |= {quote(form, safe="") for form in list(forms)}
+    return {form for form in forms if len(form) >= MIN_SECRET_LENGTH}
+
+
 def secret_values(environ: Mapping[str, str] | None = None) -> list[str]:
-    """Values of the secret-looking environment variables, longest first."""
+    """Every form (`secret_forms`) of the secret-looking environment variables, longest first."""
     env = os.environ if environ is None else environ
-    values = {
-        value
-        for name, value in env.items()
-        if name.upper().endswith(SECRET_SUFFIXES) and len(value) >= MIN_SECRET_LENGTH
-    }
+    values: set[str] = set()
+    for name, value in env.items():
+        if name.upper().endswith(SECRET_SUFFIXES):
+            values |= secret_forms(value)
     return sorted(values, key=len, reverse=True)
 
 

@@ -10,9 +10,9 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
-import stat
 from pathlib import Path
 
+from engine.file_limits import MAX_SESSION_FILE_BYTES, read_limited
 from engine.session.errors import SessionSaveError
 
 FILE_MODE = 0o600
@@ -23,24 +23,14 @@ class Storage:
     """Plain POSIX file operations; subclass and override one method to inject a failure."""
 
     def read_bytes(self, path: Path) -> bytes:
-        """The whole content of the regular file `path` (OSError for a folder, FIFO, device).
+        """The whole content of the regular file `path` (OSError for a folder, FIFO, device;
+        `FileTooLarge` over `MAX_SESSION_FILE_BYTES`).
 
         Opened non-blocking and checked before reading (issue 7): a FIFO named `x.json` in the
-        sessions folder would otherwise hang a listing forever, and a device never ends.
+        sessions folder would otherwise hang a listing forever, and a device never ends. The
+        size is checked before a byte is read (issue 12: a sparse 3 GB file took 2.3 GB).
         """
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
-        try:
-            mode = os.fstat(fd).st_mode
-            if stat.S_ISDIR(mode):
-                raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
-            if not stat.S_ISREG(mode):
-                raise OSError(errno.EINVAL, "not a regular file", str(path))
-            chunks: list[bytes] = []
-            while chunk := os.read(fd, 1 << 20):
-                chunks.append(chunk)
-            return b"".join(chunks)
-        finally:
-            os.close(fd)
+        return read_limited(path, MAX_SESSION_FILE_BYTES)
 
     def write_new(self, path: Path, data: bytes) -> None:
         """Create or truncate `path` (mode 0600), write all of `data`, flush and fsync it.

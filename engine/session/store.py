@@ -15,8 +15,9 @@ from pathlib import Path
 from types import TracebackType
 
 from engine.explanation.types import Backend
+from engine.file_limits import FileTooLarge
 from engine.session.codec import decode_session, encode_session
-from engine.session.errors import SessionError, SessionSaveError
+from engine.session.errors import SessionError, SessionSaveError, printable
 from engine.session.ids import check_session_id, clean_name, is_session_id, make_session_id
 from engine.session.lock import SessionLock
 from engine.session.models import Condition, LoopSettings, Session, WorldSettings
@@ -25,6 +26,41 @@ from engine.session.storage import Storage, atomic_write, temporary_path
 
 SESSIONS_DIR_ENV = "WUMPUS_TUI_SESSIONS_DIR"
 """Environment variable that overrides the default sessions folder."""
+
+
+def real_file(path: Path) -> Path:
+    """`path` with symbolic links followed, when it is one (else `path` as given).
+
+    Why (issue 12): saving through a symlinked `--session PATH` replaced the link with a
+    file; the file behind the link is the one to lock, read and write.
+    """
+    if path.is_symlink():
+        return Path(os.path.realpath(path))
+    return path
+
+
+NAME_MAX, PATH_MAX = 255, 4095
+"""Longest file name and path (bytes) POSIX systems accept; longer ones fail on every call."""
+
+
+def check_folder_name(folder: Path) -> None:
+    """`SessionError` in one plain line if no file could ever be made in `folder`.
+
+    Why (issue 12): a 5000-character sessions folder raised a raw OSError from the first
+    `is_dir()` and crashed the home screen.
+    """
+    text = os.fsencode(folder)
+    problem = None
+    if b"\0" in text:
+        problem = "holds a NUL character"
+    elif len(text) > PATH_MAX:
+        problem = f"is {len(text)} bytes long (the system allows {PATH_MAX})"
+    elif any(len(part) > NAME_MAX for part in text.split(b"/")):
+        problem = f"has a part longer than {NAME_MAX} bytes"
+    if problem is not None:
+        shown = printable(str(folder))
+        shown = shown if len(shown) <= 60 else shown[:57] + "..."
+        raise SessionError(f"the sessions folder {shown} {problem}: choose another folder")
 
 
 def default_sessions_dir() -> Path:
@@ -100,11 +136,13 @@ class SessionStore:
 
     def __init__(self, folder: Path | str | None = None, *, storage: Storage | None = None):
         self.folder = Path(folder).expanduser() if folder is not None else default_sessions_dir()
+        check_folder_name(self.folder)
         self.storage = storage or Storage()
         self._origins: dict[str, Path] = {}
         self._trusted: set[Path] = set()
         self._save_lock = threading.Lock()
         self._listed: dict[str, tuple[tuple[int, int, int], SessionEntry]] = {}
+        self._seen: dict[Path, tuple[int, int, int] | None] = {}
 
     # -- paths -------------------------------------------------------------------------------
 
@@ -140,7 +178,7 @@ class SessionStore:
     def _target(self, reference: str | Path) -> Path:
         """A `str` is an id inside the folder; a `Path` is an explicit file."""
         if isinstance(reference, Path):
-            return reference.expanduser()
+            return real_file(reference.expanduser())
         return self.path_for(reference)
 
     # -- create, load, save ------------------------------------------------------------------
@@ -190,6 +228,7 @@ class SessionStore:
         with self._save_lock:
             self._origins[session.id] = path
             self._trusted.add(path.resolve())
+            self._seen[path.resolve()] = self._signature(path)
         return session
 
     def save(self, session: Session, path: Path | None = None) -> Path:
@@ -201,18 +240,49 @@ class SessionStore:
         """
         with self._save_lock:
             target = path or self._origins.get(session.id) or self.path_for(session.id)
+            target = real_file(target)  # issue 12: saving through a symlink keeps the link
             data = encode_session(session, target)
             if target.parent == self.folder:
-                self._make_folder()
+                self.make_folder()
             resolved = target.resolve()
             if resolved not in self._trusted and target.exists():
                 self._check_overwrite(session, target)
+            self._check_unchanged(resolved, target)
             atomic_write(self.storage, target, data)
             self._origins[session.id] = target
             self._trusted.add(resolved)
+            self._seen[resolved] = self._signature(target)
             return target
 
-    def _make_folder(self) -> None:
+    def _signature(self, path: Path) -> tuple[int, int, int] | None:
+        """The file's `Storage.signature`, or None if it cannot be read."""
+        try:
+            return self.storage.signature(path)
+        except OSError:
+            return None
+
+    def _check_unchanged(self, resolved: Path, target: Path) -> None:
+        """Refuse to save over a file that changed on disk since this store read or wrote it.
+
+        Why (issue 12): the app saved over a running experiment's file it had opened (9
+        rounds became 1); what another process wrote must never be replaced unseen.
+        """
+        seen = self._seen.get(resolved)
+        if seen is None:
+            return
+        now = self._signature(target)
+        if now is not None and now != seen:
+            raise SessionSaveError(
+                "the file changed on disk",
+                path=target,
+                message=(
+                    f"Not saved: {printable(str(target))} was changed by another program since "
+                    "it was opened here, so it was left as it is. Open it again to see the "
+                    "newer content."
+                ),
+            )
+
+    def make_folder(self) -> None:
         """Create the sessions folder if needed; a failure is a `SessionSaveError` (issue 7).
 
         Why: a raw OSError from a read-only or full disk escaped `create`, and callers
@@ -288,7 +358,7 @@ class SessionStore:
             name, condition=condition, explainer=explainer, world=world, loop=loop
         )
         path = self.path_for(session.id)
-        self._make_folder()
+        self.make_folder()
         lock = SessionLock(path, session.id).acquire()
         try:
             self.save(session, path=path)
@@ -337,6 +407,8 @@ class SessionStore:
         fixed without touching the file)."""
         try:
             session = decode_session(self.storage.read_bytes(path), path)
+        except FileTooLarge as error:  # issue 12: refused from its size, before reading
+            return SessionEntry(path, name, error=error.strerror, modified=modified), True
         except SessionError as error:
             reason = f"{error.field}: {error.problem}" if error.field else error.problem
             return SessionEntry(path, name, error=reason, modified=modified), True

@@ -87,6 +87,8 @@ def _check_policy(
     if len(policy) != ncells:
         problems.append((field, f"has {len(policy)} rows, expected {ncells} (one per agent cell)"))
         return
+    if all(len(row) == ncells and min(row) >= 0 and max(row) <= 3 for row in policy):
+        return  # the common case at C speed (issue 12: listing 10,000 files)
     for row_index, row in enumerate(policy):
         if len(row) != ncells:
             problems.append(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar
 
@@ -23,18 +24,37 @@ INTRO = (
 )
 
 
-def entry_prompt(entry: SessionEntry) -> str:
-    """One line per session file: its name and where it stands (or why it cannot be read)."""
+def entry_prompt(entry: SessionEntry, duplicated: bool = False) -> str:
+    """One line per session file: its name and where it stands (or why it cannot be read).
+
+    When another file holds the same session id (a backup copy), the line names its file so
+    the two read apart (issue 12).
+    """
     if not entry.ok or entry.status is None:
         return f"{entry.name} — cannot be read: {entry.error}"
-    return f"{entry.name} — {entry.status.describe()}"
+    line = f"{entry.name} — {entry.status.describe()}"
+    if duplicated:
+        line += f" (file {entry.path.name}; another file holds the same session)"
+    return line
 
 
-def option_id(entry: SessionEntry) -> str:
-    """The list option's id: `s:<session id>`, or `bad:<file name>` for an unreadable file
-    (which has no session id; option ids must be unique however many such files there are).
+def option_id(entry: SessionEntry, duplicated: bool = False) -> str:
+    """The list option's id: `s:<session id>` for a session in its own `<id>.json`,
+    `p:<path>` for one in another file or sharing its id with another file (issue 12: two
+    files with one id crashed every start with DuplicateID), `bad:<file name>` for an
+    unreadable file (option ids must be unique however many such files there are).
     """
-    return f"s:{entry.id}" if entry.ok and entry.id else f"bad:{entry.path.name}"
+    if not entry.ok or not entry.id:
+        return f"bad:{entry.path.name}"
+    if duplicated or entry.path.stem != entry.id:
+        return f"p:{entry.path}"
+    return f"s:{entry.id}"
+
+
+def duplicated_ids(entries: list[SessionEntry]) -> set[str]:
+    """Session ids held by more than one file of the listing."""
+    counts = Counter(entry.id for entry in entries if entry.ok and entry.id)
+    return {session_id for session_id, count in counts.items() if count > 1}
 
 
 class HomeScreen(Screen[None]):
@@ -68,15 +88,21 @@ class HomeScreen(Screen[None]):
 
     def refresh_entries(self) -> None:
         """Read the sessions folder and the examples folder again."""
-        app = self.app
         sessions = self.query_one("#sessions", OptionList)
         sessions.clear_options()
-        entries = app.store.list() if app.store.folder.is_dir() else []
+        entries, problem = self._listing()
         if entries:
+            twice = duplicated_ids(entries)
             sessions.add_options(
-                Option(plain_line(entry_prompt(e)), id=option_id(e), disabled=not e.ok)
+                Option(
+                    plain_line(entry_prompt(e, e.id in twice)),
+                    id=option_id(e, e.id in twice),
+                    disabled=not e.ok,
+                )
                 for e in entries
             )
+        elif problem is not None:
+            sessions.add_option(Option(plain_line(problem), disabled=True))
         else:
             sessions.add_option(Option("No sessions yet — press n to start one", disabled=True))
         examples = self.query_one("#examples", OptionList)
@@ -92,6 +118,21 @@ class HomeScreen(Screen[None]):
         readable = [i for i, entry in enumerate(entries) if entry.ok]
         sessions.highlighted = readable[0] if readable else None  # Enter resumes the newest
         examples.highlighted = 0 if example_entries else None
+
+    def _listing(self) -> tuple[list[SessionEntry], str | None]:
+        """The sessions folder's entries, or none and why the folder cannot be listed.
+
+        Why (issue 12): a folder name the system refuses (5000 characters) raised from
+        `is_dir()` and crashed the home screen; it is now one plain line in the list.
+        """
+        from engine.session import SessionError
+
+        try:
+            store = self.app.store
+            return (store.list() if store.folder.is_dir() else []), None
+        except (SessionError, OSError, ValueError) as error:
+            reason = error.strerror if isinstance(error, OSError) and error.strerror else error
+            return [], f"The sessions folder cannot be read: {reason}"
 
     def example_entries(self) -> list[SessionEntry]:
         """The example sessions shipped in the repository's `sessions/` folder."""
@@ -114,6 +155,8 @@ class HomeScreen(Screen[None]):
         kind, _, value = option_id.partition(":")
         if kind == "s":
             self.app.open_session(value)
+        elif kind == "p":
+            self.app.open_session(Path(value))
         elif kind == "x":
             self.app.open_example(Path(value))
 
