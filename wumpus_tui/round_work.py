@@ -109,8 +109,10 @@ def write_log(folder: Path, text: str) -> Path:
     logs.mkdir(mode=0o700, parents=True, exist_ok=True)
     os.chmod(logs, 0o700)
     path = logs / LOG_NAME
-    flags = os.O_WRONLY | os.O_CREAT | os.O_APPEND | os.O_NOFOLLOW | os.O_CLOEXEC
-    fd = os.open(path, flags, 0o600)
+    from engine.file_limits import open_for_writing
+
+    # Issue 12: a FIFO as the log froze the app; a regular file only, opened non-blocking.
+    fd = open_for_writing(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND)
     try:
         os.fchmod(fd, 0o600)
         data = memoryview(redact_text(text.rstrip("\n") + "\n\n").encode("utf-8", "replace"))

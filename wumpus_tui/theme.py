@@ -56,22 +56,41 @@ class UISettings:
 
     @classmethod
     def load(cls, path: Path | None) -> UISettings:
-        """Read the settings file; a missing or damaged file gives the defaults (never an error)."""
+        """Read the settings file; a missing or damaged file gives the defaults (never an error).
+
+        The session files' rules (issue 12): a regular file only (a FIFO froze the app), never
+        through a symlink, at most `MAX_SETTINGS_FILE_BYTES` (a link to /dev/zero raised
+        MemoryError).
+        """
         if path is None:
             return cls()
+        from engine.file_limits import MAX_SETTINGS_FILE_BYTES, read_limited
+
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+            raw = read_limited(path, MAX_SETTINGS_FILE_BYTES, follow_links=False)
+            data = json.loads(raw.decode("utf-8"))
+        except (OSError, ValueError, RecursionError):
             return cls()
         theme = data.get("theme") if isinstance(data, dict) else None
         return cls(theme=theme if theme in (DEFAULT_THEME, HIGH_CONTRAST_THEME) else DEFAULT_THEME)
 
     def save(self, path: Path | None) -> None:
-        """Write the settings atomically; failures are ignored (a preference is not precious)."""
+        """Write the settings atomically; failures are ignored (a preference is not precious).
+
+        The temporary file is opened as the sessions' are (issue 12: a planted symlink in its
+        place overwrote the link's target; a FIFO blocked): no link followed, no blocking.
+        """
         if path is None:
             return
+        from engine.file_limits import open_for_writing, write_all
+
         with contextlib.suppress(OSError):
             path.parent.mkdir(parents=True, exist_ok=True)
             tmp = path.with_name(path.name + ".tmp")
-            tmp.write_text(json.dumps(asdict(self)) + "\n", encoding="utf-8")
+            fd = open_for_writing(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC)
+            try:
+                write_all(fd, (json.dumps(asdict(self)) + "\n").encode("utf-8"))
+                os.fsync(fd)
+            finally:
+                os.close(fd)
             os.replace(tmp, path)
