@@ -7,6 +7,7 @@ time budget of DESIGN §8 is ours (`engine.explanation.llm`).
 
 from __future__ import annotations
 
+from engine.explanation.http_bounds import bounded_transport
 from engine.explanation.llm import (
     LLMExplainer,
     Request,
@@ -37,6 +38,8 @@ def gemini_request(settings: ExplainerSettings) -> Request:
             base_url=settings.gemini_base_url,
             timeout=max(1, int(timeout * 1000)),
             retry_options=types.HttpRetryOptions(attempts=1),
+            # Issue 12: a wall-clock deadline and a decoded-size cap (public option).
+            client_args={"transport": bounded_transport(timeout)},
         )
         client = genai.Client(
             api_key=settings.gemini_api_key.reveal(), vertexai=False, http_options=http_options

@@ -8,21 +8,36 @@ with a plain message instead of a crash) lives here once, so both backends behav
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from email.utils import parsedate_to_datetime
+from typing import Any
 
 from engine.errors import Cancelled
 from engine.explanation.base import ShouldStop, raise_if_stopped
 from engine.explanation.checks import check_explanation
 from engine.explanation.context import ExplanationContext, build_prompt
+from engine.explanation.http_bounds import (
+    MAX_REPLY_BYTES,
+    DeadlinePassed,
+    ReplyTooLarge,
+    UnreadableEncoding,
+    bound_reason,
+)
 from engine.explanation.offline import offline_explanation
 from engine.explanation.reply import MalformedReply, parse_reply
 from engine.explanation.settings import ExplainerSettings
 from engine.explanation.types import Backend, Check, Explanation
 
 logger = logging.getLogger(__name__)
+
+REQUEST_GRACE_SECONDS = 0.5
+"""How long past its timeout a request is waited for before it is given up (issue 12)."""
+
+CANCEL_POLL_SECONDS = 0.05
+"""How often a waiting request looks for a cancel."""
 
 _MIN_REQUEST_SECONDS = 0.2
 """Below this much budget left, another request cannot succeed: fall back instead."""
@@ -112,6 +127,19 @@ def failure_for_exception(service: str, error: BaseException, timeout: float) ->
     text is never used, so no URL, header or key can leak into a message.
     """
     name = _capitalised(service)
+    bound = bound_reason(error)
+    if isinstance(bound, ReplyTooLarge):
+        return ServiceFailure(
+            f"{name} sent a reply larger than {MAX_REPLY_BYTES // 1024} KB; it was not read.",
+            retryable=False,
+        )
+    if isinstance(bound, UnreadableEncoding):
+        return ServiceFailure(
+            f"{name} sent its reply in an encoding that was not asked for; it was not read.",
+            retryable=False,
+        )
+    if isinstance(bound, DeadlinePassed):
+        return ServiceFailure(f"{name} did not finish within {timeout:g} seconds.", retryable=True)
     names = {cls.__name__ for cls in type(error).__mro__}
     if names & {"InvalidURL", "UnsupportedProtocol", "LocalProtocolError"}:
         return ServiceFailure(
@@ -154,19 +182,52 @@ class LLMExplainer:
     sleep: Callable[[float], None] = field(default=time.sleep, repr=False)
     clock: Callable[[], float] = field(default=time.monotonic, repr=False)
 
-    def _ask(self, prompt: str, timeout: float, names: tuple[str, ...]) -> str | None:
-        """One request; anything but a classified failure or a cancel becomes a failure too.
+    def _ask(
+        self,
+        prompt: str,
+        timeout: float,
+        names: tuple[str, ...],
+        should_stop: ShouldStop | None = None,
+    ) -> str | None:
+        """One request, within `timeout` seconds of wall clock and cancellable.
 
-        Why: a client that cannot even be built (a malformed base URL, a bad option) raises
-        before the backend's own `try`, and an explainer must never raise for that (§8).
+        Anything but a classified failure or a cancel becomes a failure too. Why: a client
+        that cannot even be built (a malformed base URL, a bad option) raises before the
+        backend's own `try`, and an explainer must never raise for that (§8). The request
+        runs in a daemon thread that this one waits for (issue 12): the SDKs' timeouts bound
+        each read, not the request, and a cancel or a quit must not wait for a socket. The
+        transport ends an abandoned request at the same deadline (`http_bounds`).
         """
-        try:
-            return self.request(prompt, timeout, names)
-        except (ServiceFailure, Cancelled):
-            raise
-        except Exception as error:
-            service = SERVICE_NAMES.get(self.backend, self.backend)
-            raise failure_for_exception(service, error, timeout) from None
+        outcome: dict[str, Any] = {}
+        done = threading.Event()
+
+        def send() -> None:
+            try:
+                outcome["text"] = self.request(prompt, timeout, names)
+            except BaseException as error:  # handed to the waiting thread
+                outcome["error"] = error
+            finally:
+                done.set()
+
+        worker = threading.Thread(target=send, name="wumpus-llm-request", daemon=True)
+        worker.start()
+        end = time.monotonic() + timeout + REQUEST_GRACE_SECONDS
+        service = SERVICE_NAMES.get(self.backend, self.backend)
+        while not done.wait(CANCEL_POLL_SECONDS):
+            raise_if_stopped(should_stop)
+            if time.monotonic() > end:
+                raise ServiceFailure(
+                    f"{_capitalised(service)} did not finish within {timeout:g} seconds.",
+                    retryable=True,
+                )
+        error = outcome.get("error")
+        if error is None:
+            return outcome.get("text")
+        if isinstance(error, (ServiceFailure, Cancelled)):
+            raise error
+        if not isinstance(error, Exception):
+            raise error
+        raise failure_for_exception(service, error, timeout) from None
 
     def _wait(self, seconds: float, should_stop: ShouldStop | None) -> None:
         """Sleep in short steps, so a cancel is noticed within a tenth of a second."""
@@ -197,7 +258,7 @@ class LLMExplainer:
             remaining = settings.total_budget - (self.clock() - start)
             timeout = min(settings.timeout, remaining)
             try:
-                text = self._ask(prompt, timeout, names)
+                text = self._ask(prompt, timeout, names, should_stop)
             except ServiceFailure as failure:
                 wait = settings.backoff * 2**attempt
                 if failure.retry_after is not None:

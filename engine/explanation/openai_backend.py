@@ -6,6 +6,7 @@ defaults (600 s and 2 retries of its own), because DESIGN §8's budget is kept i
 
 from __future__ import annotations
 
+from engine.explanation.http_bounds import bounded_transport
 from engine.explanation.llm import (
     SERVICE_NAMES,
     LLMExplainer,
@@ -34,7 +35,12 @@ def openai_request(settings: ExplainerSettings) -> Request:
 
         key = settings.openai_api_key.reveal() if settings.openai_api_key else PLACEHOLDER_KEY
         client = openai.OpenAI(
-            api_key=key, base_url=settings.openai_base_url, timeout=timeout, max_retries=0
+            api_key=key,
+            base_url=settings.openai_base_url,
+            timeout=timeout,
+            max_retries=0,
+            # Issue 12: a wall-clock deadline and a decoded-size cap (public option).
+            http_client=openai.DefaultHttpxClient(transport=bounded_transport(timeout)),
         )
         try:
             completion = client.chat.completions.create(
