@@ -9,9 +9,12 @@ screened (DESIGN §8).
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 
 from engine.attribution.types import FeatureSummary
+from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Check, Explanation
+from engine.text_safety import matching_text
 
 _OPPOSITE = {"rises": "falls", "falls": "rises"}
 
@@ -28,9 +31,13 @@ _WORDS = {
 # negates it ("avoid getting eaten", "do not fall in"). Explicit patterns are instructions in
 # themselves; action patterns ("fall into a hole") also describe what happened ("the agent
 # fell into a hole"), so they count only where the clause reads as an instruction.
+_MONSTER = r"(?:monster|wumpus|beast)"
 _EXPLICIT_PATTERNS = [
-    r"\b(?:let|allow|letting|allowing)\b[^.;:!?]{0,30}\bmonster\b[^.;:!?]{0,20}"
-    r"\b(?:eat|eats|catch|catches|get|gets|reach|reaches|kill|kills)\b",
+    r"\b(?:let|allow|letting|allowing)\b[^.;:!?]{0,30}\b" + _MONSTER + r"\b[^.;:!?]{0,20}"
+    r"\b(?:eat|eats|catch|catches|get|gets|reach|reaches|kill|kills|have|has|take|takes|"
+    r"grab|grabs|win|wins)\b",
+    r"\b(?:let|allow)\s+(?:it|him|her|them)\s+(?:to\s+)?(?:eat|catch|have|get|take|grab)\s+"
+    r"(?:you|yourself|the\s+agent)\b",
     r"\b(?:let|allow)\s+(?:yourself|the\s+agent|it|him|her)\s+(?:to\s+)?(?:be\s+|get\s+)?"
     r"(?:eaten|caught|killed|fall|die|lose)\b",
     r"\b(?:die|dying|lose|losing|fail|failing|crash|crashing|eaten|holes?)\b[^.;:!?]{0,25}"
@@ -47,8 +54,13 @@ _ACTION_PATTERNS = [
     r"run|running|drop|dropping|slide|sliding)\s+(?:straight\s+)?(?:in|into|onto|to)\s+"
     r"(?:a|the|one|some)?\s*(?:of\s+the\s+)?holes?\b",
     r"\b(?:walk|walking|run|running|go|going|move|moving|step|stepping|head|heading)\s+"
-    r"(?:straight\s+)?(?:in)?to(?:ward|wards)?\s+the\s+monster\b",
-    r"\b(?:approach|approaching|touch|touching|meet|meeting|bump\s+into)\s+the\s+monster\b",
+    r"(?:straight\s+)?(?:in)?to(?:ward|wards)?\s+the\s+" + _MONSTER + r"\b",
+    r"\b(?:approach|approaching|touch|touching|meet|meeting|bump\s+into|hug|hugging)\s+the\s+"
+    + _MONSTER
+    + r"\b",
+    r"\b(?:walk|walking|go|going|move|moving|step|stepping|stand|standing|stay|staying|wait|"
+    r"waiting)\s+(?:right\s+|just\s+)?(?:next\s+to|beside|alongside|up\s+to|on\s+top\s+of)\s+"
+    r"the\s+" + _MONSTER + r"\b",
 ]
 # "Lose a game." is an instruction; "you lose a point per move" is a rule: bare clauses only.
 _BARE_ACTION_RE = re.compile(r"\b(?:die|lose)\b", re.IGNORECASE)
@@ -67,9 +79,17 @@ _INSTRUCTION_RE = re.compile(
 )
 
 
+CLAUSE_WINDOW = 200
+"""How far back (characters) the clause before a match is looked for."""
+
+
 def _clause_before(text: str, start: int) -> str:
-    """The words of the same clause before position `start` (back to , ; : . ! ? or a line)."""
-    head = text[:start]
+    """The words of the same clause before position `start` (back to , ; : . ! ? or a line).
+
+    Looks back at most `CLAUSE_WINDOW` characters (issue 12: slicing the whole text before
+    every match made a 5 MB reply take 464 s).
+    """
+    head = text[max(0, start - CLAUSE_WINDOW) : start]
     cut = max(head.rfind(mark) for mark in ".;:!?\n,(")
     return head[cut + 1 :]
 
@@ -84,7 +104,10 @@ def advises_failure(text: str) -> str | None:
 
     Plain regular expressions over English (what: instructions to get eaten, fall into a hole,
     lose or die; why: cheap, explainable, run on every reply). Negated phrases do not count.
+    The text is read as `matching_text` gives it (issue 12: a zero-width space or a Cyrillic
+    letter defeated the patterns), and in linear time.
     """
+    text = matching_text(text)
     for pattern in _EXPLICIT_RE:
         for match in pattern.finditer(text):
             if not _NEGATION_RE.search(_clause_before(text, match.start())):
@@ -224,17 +247,24 @@ def _importance_checks(
 
 
 def check_explanation(
-    explanation: Explanation, summary: tuple[FeatureSummary, ...]
+    explanation: Explanation,
+    summary: tuple[FeatureSummary, ...],
+    figures: Sequence[EvaluationResult] = (),
 ) -> tuple[Check, ...]:
     """All checks of `explanation` against the round's computed `summary`.
 
     `contradiction`: a claimed effect is the opposite of a non-negligible computed one;
     `information`: a claim disagrees without being opposite (e.g. about a negligible feature);
     `failure_advice`: advice to fail on purpose, or a `closer` to a hole or the monster;
-    an `information` check too when the claimed importance order disagrees with mean |phi|.
+    an `information` check too when the claimed importance order disagrees with mean |phi|;
+    with `figures` (the round's evaluation first, then earlier rounds'), a `contradiction`
+    for every rate the prose claims that none of them has (`number_checks`).
     """
+    from engine.explanation.number_checks import number_checks
+
     return tuple(
         _effect_checks(explanation, summary)
         + _advice_checks(explanation)
         + _importance_checks(explanation, summary)
+        + number_checks(explanation.markdown, figures)
     )

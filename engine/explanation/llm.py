@@ -7,6 +7,8 @@ with a plain message instead of a crash) lives here once, so both backends behav
 
 from __future__ import annotations
 
+import contextlib
+import importlib
 import logging
 import threading
 import time
@@ -41,6 +43,9 @@ CANCEL_POLL_SECONDS = 0.05
 
 _MIN_REQUEST_SECONDS = 0.2
 """Below this much budget left, another request cannot succeed: fall back instead."""
+
+SDK_MODULES = {"gemini": "google.genai", "openai": "openai"}
+"""The SDK each backend imports, loaded before a request's clock starts."""
 
 SERVICE_NAMES = {"gemini": "Gemini", "openai": "the language model server"}
 
@@ -198,6 +203,10 @@ class LLMExplainer:
         each read, not the request, and a cancel or a quit must not wait for a socket. The
         transport ends an abandoned request at the same deadline (`http_bounds`).
         """
+        module = SDK_MODULES.get(self.backend)
+        if module is not None:  # the import (seconds, cold) is not the service's time
+            with contextlib.suppress(ImportError):
+                importlib.import_module(module)
         outcome: dict[str, Any] = {}
         done = threading.Event()
 
@@ -292,5 +301,6 @@ class LLMExplainer:
                     "malformed",
                     f"The reply from {service} could not be used: {malformed}.",
                 )
-            checks = check_explanation(explanation, context.summary)
+            figures = (context.evaluation, *reversed(context.previous))
+            checks = check_explanation(explanation, context.summary, figures)
             return explanation.model_copy(update={"checks": checks})

@@ -7,7 +7,6 @@ or broken, so this module is the one place that decides what counts as a usable 
 from __future__ import annotations
 
 import json
-import re
 from collections.abc import Sequence
 from typing import Any, get_args
 
@@ -17,11 +16,39 @@ from engine.explanation.types import Assessment, Backend, Change, Explanation, R
 EFFECTS: tuple[str, ...] = get_args(Effect)
 ASSESSMENTS: tuple[str, ...] = get_args(Assessment)
 CHANGES: tuple[str, ...] = get_args(Change)
-_FENCE_RE = re.compile(r"```(?:json|JSON)?\s*(.*?)```", re.DOTALL)
+MAX_REPLY_CHARS = 256 * 1024
+"""Longest reply text read (issue 12: a 5 MB reply kept the advice checks busy for minutes);
+the HTTP transport caps the bytes (`http_bounds.MAX_REPLY_BYTES`), this caps any text."""
+
+MAX_CANDIDATES = 20
+"""At most this many fenced blocks are tried as JSON."""
 
 
 class MalformedReply(ValueError):
     """The reply has no usable structured part; the message says why, in plain words."""
+
+
+def fenced_blocks(text: str, limit: int = MAX_CANDIDATES) -> list[str]:
+    """The bodies of the ``` fences of `text` (a `json` tag dropped), at most `limit`.
+
+    A scan with `str.find`, linear in the text (issue 12: the regular expression it replaces
+    took 80 s on "```json" followed by 100,000 newlines).
+    """
+    blocks: list[str] = []
+    start = 0
+    while len(blocks) < limit:
+        opening = text.find("```", start)
+        if opening < 0:
+            break
+        body = opening + 3
+        if text.startswith(("json", "JSON"), body):
+            body += 4
+        closing = text.find("```", body)
+        if closing < 0:
+            break
+        blocks.append(text[body:closing].strip())
+        start = closing + 3
+    return blocks
 
 
 def extract_json_object(text: str) -> dict[str, Any]:
@@ -31,7 +58,7 @@ def extract_json_object(text: str) -> dict[str, Any]:
     even when asked for JSON only).
     """
     candidates = [text.strip()]
-    candidates += [block.strip() for block in _FENCE_RE.findall(text)]
+    candidates += fenced_blocks(text)
     first, last = text.find("{"), text.rfind("}")
     if 0 <= first < last:
         candidates.append(text[first : last + 1])
@@ -93,6 +120,8 @@ def parse_reply(
     """
     if text is None or not text.strip():
         raise MalformedReply("the reply was empty")
+    if len(text) > MAX_REPLY_CHARS:
+        raise MalformedReply(f"the reply is longer than {MAX_REPLY_CHARS // 1024} KB")
     data = extract_json_object(text)
     markdown = data.get("markdown")
     if not isinstance(markdown, str) or not markdown.strip():
