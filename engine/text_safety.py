@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from functools import cache
 
 _BIDI_CONTROLS = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
 """Arabic letter mark, LRM/RLM, the embeddings and overrides, and the isolates."""
@@ -82,5 +83,10 @@ def matching_text(text: str) -> str:
     caught like the plain words.
     """
     text = unicodedata.normalize("NFKC", safe_text(text))
-    text = "".join(ch for ch in text if unicodedata.category(ch) != "Cf")
-    return text.translate(_CONFUSABLES)
+    return text.translate(_format_characters()).translate(_CONFUSABLES)
+
+
+@cache
+def _format_characters() -> dict[int, None]:
+    """A `str.translate` table deleting every format character (category Cf), built once."""
+    return {code: None for code in range(0x110000) if unicodedata.category(chr(code)) == "Cf"}
