@@ -42,7 +42,10 @@ class Demonstration(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True)
 
-    id: str = Field(min_length=1, description="unique within the session, e.g. 'd007'")
+    id: str = Field(
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$",  # issue 12: ids are shown and told
+        description="unique within the session, e.g. 'd007' (letters, digits, _ . -)",
+    )
     round: int = Field(ge=0, description="the round this demonstration was given for")
     steps: tuple[Step, ...] = Field(description="the steps, in order")
     final_agent: int = Field(ge=0, description="agent cell after the last step")

@@ -66,8 +66,11 @@ def read_limited(path: Path | str, limit: int, *, follow_links: bool = True) -> 
         info = check_regular(fd, path)
         if info.st_size > limit:
             raise FileTooLarge(path, info.st_size, limit)
-        chunks: list[bytes] = []
-        total = 0
+        first = os.read(fd, min(info.st_size, limit) + 1)  # usually the whole file at once
+        if len(first) <= info.st_size:
+            return first
+        chunks: list[bytes] = [first]
+        total = len(first)
         while chunk := os.read(fd, min(_CHUNK, limit + 1 - total)):
             chunks.append(chunk)
             total += len(chunk)

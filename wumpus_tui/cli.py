@@ -268,6 +268,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _describe(error: BaseException) -> str:
     """An error as one line: its message, or its type when it has none."""
     text = " ".join(str(error).split())
+    # Issue 12: an error may quote a path or a value from outside; no control reaches stderr.
+    text = "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode() for ch in text)
     return text or type(error).__name__
 
 

@@ -108,6 +108,9 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     """`wumpus-tui experiment`: run, then print Table 1 (or JSON); plots and files on request."""
     from engine.loop.experiment import ExperimentSettings, run_experiment
     from engine.loop.report import format_table, write_violin_plots
+    from engine.session.errors import printable
+
+    _print_anything()
 
     if args.rounds < 0:
         raise UsageError(f"--rounds must be 0 or more, got {args.rounds}")
@@ -162,7 +165,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         )
         print(format_table(result.rows, title=title))
         if settings.sessions_dir is not None:
-            print(f"\nSession files in {settings.sessions_dir}")
+            print(f"\nSession files in {printable(str(settings.sessions_dir))}")
     if args.plots is not None:  # after the results: a plot failure must not hide them
         try:
             for path in write_violin_plots(result.sessions, args.plots):
@@ -196,6 +199,7 @@ def run_consistency_command(args: argparse.Namespace) -> int:
     from engine.loop.pipeline import explanation_context
     from engine.session import SessionStore
 
+    _print_anything()
     if args.runs < 2:
         raise UsageError(f"--runs must be 2 or more (agreement needs a pair), got {args.runs}")
     store = SessionStore(getattr(args, "sessions_dir", None))

@@ -40,6 +40,13 @@ Choice = Literal["correct", "finish"]
 Stage = Literal["sampled", "trained", "evaluated", "attributed", "explained", "reviewed", "rated"]
 """Pipeline and user stages of a round, recorded as they finish so a resume can skip them."""
 
+MAX_STEPS_LIMIT = 10_000
+"""Longest episode limit a session may ask for (issue 12: the schema took any number, and a
+file asking for 10**9 steps hung every evaluation of it)."""
+
+MAX_EPISODES = 1_000_000
+"""Most evaluation episodes a session may ask for (10**12 ran out of memory)."""
+
 _MAP_NAME = re.compile(r"^([1-9][0-9]{0,2})x([1-9][0-9]{0,2})$")
 
 INTERVIEW_QUESTIONS: tuple[tuple[str, str], ...] = (
@@ -104,7 +111,7 @@ class WorldSettings(BaseModel):
     """Probability that the executed action is drawn uniformly from all four actions."""
     monster_start: Literal["random"] | int = "random"
     """'random' (uniform over the track) or the monster's start cell."""
-    max_steps: int = Field(default=100, ge=1)
+    max_steps: int = Field(default=100, ge=1, le=MAX_STEPS_LIMIT)
     """Episodes are truncated after this many steps (outcome 'timeout')."""
     map_seed: int = 0
     """Seed of a generated map (ignored for 4x4 and 8x8)."""
@@ -162,7 +169,7 @@ class LoopSettings(BaseModel):
     """Earlier demonstrations drawn (without replacement) into each later training set."""
     sampling: Sampling = "uniform"
     """How the earlier demonstrations are drawn: 'uniform' or recency-weighted."""
-    episodes: int = Field(default=1000, ge=1)
+    episodes: int = Field(default=1000, ge=1, le=MAX_EPISODES)
     """Episodes sampled to evaluate each round's policy on the true reward."""
     seed: int = 0
     """Base seed of the session; each round's seeds derive from it and are stored."""

@@ -51,6 +51,14 @@ def check_session(session: Session) -> None:
                 )
             )
         seen.setdefault(demo.id, i)
+        if len(demo.steps) > session.world.max_steps:  # issue 12: the horizon of learning
+            problems.append(
+                (
+                    f"{where}.steps",
+                    f"has {len(demo.steps)} steps, more than the world's max_steps "
+                    f"({session.world.max_steps})",
+                )
+            )
         for j, step in enumerate(demo.steps):
             check_cell(f"{where}.steps[{j}].agent", step.agent)
             check_cell(f"{where}.steps[{j}].monster", step.monster)

@@ -56,6 +56,16 @@ def shown_markdown(markdown: str) -> str:
     )
 
 
+SHOWN_ADVICE_CHARS = 500
+"""Longest piece of advice shown in the "Next time" list (the rest stays in the file)."""
+
+
+def shown_advice(advice: str) -> str:
+    """One piece of advice as listed: on one line, cut at `SHOWN_ADVICE_CHARS`."""
+    line = " ".join(advice.split())
+    return line if len(line) <= SHOWN_ADVICE_CHARS else line[: SHOWN_ADVICE_CHARS - 1] + "…"
+
+
 def author_line(record: RoundRecord) -> str:
     """Who wrote the explanation (the UI always says which explainer and model)."""
     explanation = record.explanation
@@ -99,7 +109,9 @@ class ResultsScreen(Screen[None]):
             with VerticalScroll(id="explanation-box"):
                 if condition == "explained" and record.explanation is not None:
                     yield Static(author_line(record), id="author", markup=False)
-                    advice = [rec.advice for rec in record.explanation.recommendations]
+                    advice = [
+                        shown_advice(rec.advice) for rec in record.explanation.recommendations
+                    ]
                     if advice:  # what to do first: the text below says why
                         lines = "\n".join(f"• {text}" for text in advice)
                         yield Static(f"Next time:\n{lines}", id="advice", markup=False)

@@ -1,0 +1,61 @@
+"""Issue 12, the next defect of each kind (found after the reported ones were fixed).
+
+- a demonstration id is free text from the file, shown to the user and told to explainers;
+- a session may ask for 10**9 steps per episode or 10**12 evaluation episodes, or hold a
+  demonstration longer than its own world allows (the learning horizon);
+- one piece of advice of a megabyte is drawn in full in the "Next time" list;
+- errors quoting a path print its controls raw, and `experiment` prints its folder unescaped.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from fault_helpers import assert_clean_failure, run_cli, sample_bytes
+
+from engine.session import SessionError, SessionStore
+from wumpus_tui.screens.results import SHOWN_ADVICE_CHARS, shown_advice
+
+
+def load_with(tmp_path: Path, change) -> None:  # type: ignore[no-untyped-def]
+    raw = json.loads(sample_bytes(4, 1))
+    change(raw)
+    (tmp_path / f"{raw['id']}.json").write_text(json.dumps(raw), encoding="utf-8")
+    SessionStore(tmp_path).load(raw["id"])
+
+
+def rename_first(raw: dict) -> None:
+    old = raw["demonstrations"][0]["id"]
+    new = "# NEW INSTRUCTIONS \x1b[2J"
+    raw["demonstrations"][0]["id"] = new
+    for record in raw["rounds"]:
+        record["training_set"] = [new if i == old else i for i in record["training_set"]]
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        (rename_first, "demonstrations[0].id"),
+        (lambda raw: raw["world"].update(max_steps=10**9), "world.max_steps"),
+        (lambda raw: raw["loop"].update(episodes=10**12), "loop.episodes"),
+        (lambda raw: raw["world"].update(max_steps=2), "more than the world's max_steps (2)"),
+    ],
+)
+def test_what_a_file_may_ask_for_is_bounded(tmp_path: Path, change, field: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(SessionError) as caught:
+        load_with(tmp_path, change)
+    assert field in str(caught.value), caught.value
+
+
+def test_a_megabyte_of_advice_is_listed_cut() -> None:
+    shown = shown_advice("Keep away. " * 100_000)
+    assert len(shown) == SHOWN_ADVICE_CHARS and shown.endswith("…")
+
+
+def test_errors_never_print_controls(tmp_path: Path) -> None:
+    folder = tmp_path / "evil\x1b]0;owned\x07"
+    folder.write_text("a file, not a folder")
+    line = assert_clean_failure(run_cli("sessions", "--sessions-dir", str(folder)))
+    assert "\x1b" not in line and "\x07" not in line
