@@ -3,8 +3,8 @@ of the worst reply and the worst file, and the time to list 10,000 session files
 
 Hold times use the default bounds (20 s per request, 60 s per explanation) against a server
 that sends one byte every 5 s and one that never ends its chunked reply. Memory is the peak
-resident set of a child process, against a child that only imported the same modules (the
-baseline of the same run). `python -m benchmarks.run hostile` (about 4 minutes, mostly idle).
+resident set (VmHWM) of a child process, against the same child's peak before the attack
+(the baseline of the same run). `python -m benchmarks.run hostile` (about 4 minutes, mostly idle).
 """
 
 from __future__ import annotations
@@ -21,8 +21,17 @@ from benchmarks.timing import print_table
 
 REPO = Path(__file__).resolve().parents[1]
 
-EXPLAIN = """
-import resource, sys, time
+HWM = """
+def hwm():  # peak resident set in KB (ru_maxrss survives exec from a big parent: not used)
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1])
+"""
+
+EXPLAIN = (
+    HWM
+    + """
+import sys, time
 mode, api = sys.argv[1], sys.argv[2]
 from engine.explanation import ExplainerSettings, make_explainer
 from tests.engine.explanation.explanation_helpers import make_context
@@ -30,7 +39,7 @@ import google.genai, openai, httpx2
 from tests.hostile.hostile_server import HostileServer, gzip_bomb, hostile
 bomb = gzip_bomb(1 << 30) if mode == "bomb" else b""
 print("WIRE", len(bomb), flush=True)
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+base = hwm()
 if mode != "none":
     server = HostileServer(mode, api=api, interval=float(sys.argv[3]), bomb=bomb)
     with hostile(server):
@@ -41,15 +50,18 @@ if mode != "none":
         result = make_explainer(ExplainerSettings.from_env(env)).explain(make_context())
         print("HELD", time.monotonic() - start, flush=True)
         print("CHECK", result.checks[0].message[:90], flush=True)
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+peak = hwm()
 print("RSS", base, peak, flush=True)
 """
+)
 
-LIST = """
-import resource, sys, time
+LIST = (
+    HWM
+    + """
+import sys, time
 from engine.session import SessionStore
 store = SessionStore(sys.argv[1])
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+base = hwm()
 start = time.perf_counter()
 entries = store.list()
 listed = time.perf_counter() - start
@@ -64,9 +76,10 @@ if len(sys.argv) > 2:
     except Exception as error:
         print("ERROR", str(error)[:100])
     opened = time.perf_counter() - start
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+peak = hwm()
 print("LIST", len(entries), listed, again, opened, base, peak, flush=True)
 """
+)
 
 
 def child(code: str, *args: str) -> dict[str, list[str]]:

@@ -144,7 +144,9 @@ def failure_for_exception(service: str, error: BaseException, timeout: float) ->
             retryable=False,
         )
     if isinstance(bound, DeadlinePassed):
-        return ServiceFailure(f"{name} did not finish within {timeout:g} seconds.", retryable=True)
+        return ServiceFailure(
+            f"{name} did not finish within {timeout:.3g} seconds.", retryable=True
+        )
     names = {cls.__name__ for cls in type(error).__mro__}
     if names & {"InvalidURL", "UnsupportedProtocol", "LocalProtocolError"}:
         return ServiceFailure(
@@ -226,7 +228,7 @@ class LLMExplainer:
             raise_if_stopped(should_stop)
             if time.monotonic() > end:
                 raise ServiceFailure(
-                    f"{_capitalised(service)} did not finish within {timeout:g} seconds.",
+                    f"{_capitalised(service)} did not finish within {timeout:.3g} seconds.",
                     retryable=True,
                 )
         error = outcome.get("error")
