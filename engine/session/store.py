@@ -21,46 +21,12 @@ from engine.session.errors import SessionError, SessionSaveError, printable
 from engine.session.ids import check_session_id, clean_name, is_session_id, make_session_id
 from engine.session.lock import SessionLock
 from engine.session.models import Condition, LoopSettings, Session, WorldSettings
+from engine.session.paths import check_folder_name, real_file
 from engine.session.status import SessionStatus, session_status
 from engine.session.storage import Storage, atomic_write, temporary_path
 
 SESSIONS_DIR_ENV = "WUMPUS_TUI_SESSIONS_DIR"
 """Environment variable that overrides the default sessions folder."""
-
-
-def real_file(path: Path) -> Path:
-    """`path` with symbolic links followed, when it is one (else `path` as given).
-
-    Why (issue 12): saving through a symlinked `--session PATH` replaced the link with a
-    file; the file behind the link is the one to lock, read and write.
-    """
-    if path.is_symlink():
-        return Path(os.path.realpath(path))
-    return path
-
-
-NAME_MAX, PATH_MAX = 255, 4095
-"""Longest file name and path (bytes) POSIX systems accept; longer ones fail on every call."""
-
-
-def check_folder_name(folder: Path) -> None:
-    """`SessionError` in one plain line if no file could ever be made in `folder`.
-
-    Why (issue 12): a 5000-character sessions folder raised a raw OSError from the first
-    `is_dir()` and crashed the home screen.
-    """
-    text = os.fsencode(folder)
-    problem = None
-    if b"\0" in text:
-        problem = "holds a NUL character"
-    elif len(text) > PATH_MAX:
-        problem = f"is {len(text)} bytes long (the system allows {PATH_MAX})"
-    elif any(len(part) > NAME_MAX for part in text.split(b"/")):
-        problem = f"has a part longer than {NAME_MAX} bytes"
-    if problem is not None:
-        shown = printable(str(folder))
-        shown = shown if len(shown) <= 60 else shown[:57] + "..."
-        raise SessionError(f"the sessions folder {shown} {problem}: choose another folder")
 
 
 def default_sessions_dir() -> Path:
@@ -248,11 +214,23 @@ class SessionStore:
             if resolved not in self._trusted and target.exists():
                 self._check_overwrite(session, target)
             self._check_unchanged(resolved, target)
-            atomic_write(self.storage, target, data)
+            try:
+                atomic_write(self.storage, target, data)
+            except SessionSaveError:
+                if self._holds(target, data):  # renamed, then the folder fsync failed
+                    self._seen[resolved] = self._signature(target)
+                raise
             self._origins[session.id] = target
             self._trusted.add(resolved)
             self._seen[resolved] = self._signature(target)
             return target
+
+    def _holds(self, path: Path, data: bytes) -> bool:
+        """True if `path` can be read and holds exactly `data`."""
+        try:
+            return self.storage.read_bytes(path) == data
+        except OSError:
+            return False
 
     def _signature(self, path: Path) -> tuple[int, int, int] | None:
         """The file's `Storage.signature`, or None if it cannot be read."""
