@@ -98,16 +98,23 @@ def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> Any:
             self._inner.close()
 
     class BoundedTransport(httpx2.BaseTransport):
-        """Plain HTTP transport plus the bounds above."""
+        """Plain HTTP transport plus the bounds above; the proxy the environment names, as
+        httpx would use it (a client given a transport stops reading HTTPS_PROXY itself)."""
 
         def __init__(self) -> None:
-            self._inner = httpx2.HTTPTransport(retries=0)
+            self._inner: dict[str | None, Any] = {}
+
+        def _transport_for(self, url: Any) -> Any:
+            proxy = environment_proxy(url.scheme, url.host)
+            if proxy not in self._inner:
+                self._inner[proxy] = httpx2.HTTPTransport(retries=0, proxy=proxy)
+            return self._inner[proxy]
 
         def handle_request(self, request: Any) -> Any:
             if time.monotonic() > deadline:
                 raise DeadlinePassed
             request.headers["Accept-Encoding"] = "identity"
-            response = self._inner.handle_request(request)
+            response = self._transport_for(request.url).handle_request(request)
             try:
                 decoders = _decoders(response.headers.get("content-encoding", ""))
             except UnreadableEncoding:
@@ -126,9 +133,21 @@ def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> Any:
             )
 
         def close(self) -> None:
-            self._inner.close()
+            for transport in self._inner.values():
+                transport.close()
 
     return BoundedTransport()
+
+
+def environment_proxy(scheme: str, host: str) -> str | None:
+    """The proxy URL the environment (HTTPS_PROXY, HTTP_PROXY, ALL_PROXY, NO_PROXY) names for
+    a request to `host` over `scheme`, or None."""
+    import urllib.request
+
+    proxies = urllib.request.getproxies_environment()
+    if not proxies or urllib.request.proxy_bypass_environment(host, proxies):
+        return None
+    return proxies.get(scheme) or proxies.get("all")
 
 
 def bound_reason(error: BaseException) -> BaseException | None:

@@ -10,6 +10,7 @@ request at once.
 from __future__ import annotations
 
 import dataclasses
+import json
 import threading
 import time
 
@@ -97,3 +98,19 @@ def test_cancel_stops_a_request_that_is_still_dripping(api: str) -> None:
         with pytest.raises(Cancelled):
             ask.explain(make_context(), should_stop=stop.is_set)
         assert time.monotonic() - start < 10  # was: cancel did nothing for minutes
+
+
+def test_the_bounded_transport_still_goes_through_the_environments_proxy(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # A client given a transport stops reading HTTP_PROXY; ours reads it as httpx would.
+    from tests.engine.explanation.explanation_helpers import good_reply
+
+    reply = json.dumps(good_reply())
+    with hostile(HostileServer("reply", api="openai", text=reply)) as proxy:
+        for name in ("NO_PROXY", "no_proxy"):
+            monkeypatch.delenv(name, raising=False)
+        monkeypatch.setenv("HTTP_PROXY", proxy.url)
+        explanation = explainer("openai", "http://llm.invalid").explain(make_context())
+    assert explanation.backend == "openai", explanation.checks
+    assert proxy.connections == 1
