@@ -59,3 +59,41 @@ def test_errors_never_print_controls(tmp_path: Path) -> None:
     folder.write_text("a file, not a folder")
     line = assert_clean_failure(run_cli("sessions", "--sessions-dir", str(folder)))
     assert "\x1b" not in line and "\x07" not in line
+
+
+async def test_a_model_name_with_markup_in_a_progress_message(tmp_path: Path) -> None:
+    # Found after the fixes: the pipeline reports "Writing the explanation (openai, <model>)"
+    # and the training screen read the message as markup.
+    import threading
+
+    from textual.widgets import Static
+
+    from tests.tui.conftest import build_app, wait_until
+    from tests.tui.fakes import FIXED_TIME, add_demonstrations
+    from wumpus_tui.messages import ProgressInfo
+    from wumpus_tui.screens.training import TrainingScreen
+
+    store = SessionStore(tmp_path)
+    session = store.new_session("Alice")
+    session.created_at = FIXED_TIME
+    add_demonstrations(session, 15, 0)
+    store.save(session)
+    gate = threading.Event()
+    message = "Writing the explanation (openai, llama [/x] [link=evil])"
+
+    def runner(session, *, progress, should_stop, **_):  # type: ignore[no-untyped-def]
+        progress(ProgressInfo("explain", 0.0, message))
+        while not gate.wait(0.01) and not should_stop():
+            pass
+        from engine.errors import Cancelled
+
+        raise Cancelled("held")
+
+    app = build_app(tmp_path, round_runner=runner)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        assert isinstance(app.screen, TrainingScreen)
+        status = app.screen.query_one("#training-status", Static)
+        await wait_until(pilot, lambda: "llama" in str(status.render()))
+        assert message in str(status.render())
+    gate.set()

@@ -18,6 +18,7 @@ from textual.screen import Screen
 from textual.widgets import Footer, ProgressBar, Sparkline, Static
 
 from wumpus_tui.messages import ProgressInfo
+from wumpus_tui.plain import plain_line
 
 STAGES = (
     ("sample", "Choosing the training games"),
@@ -150,7 +151,8 @@ class TrainingScreen(Screen[None]):
                 trend = " (falling)" if losses[-1] < losses[0] else " (not falling yet)"
             self.query_one("#loss", Static).update(f"{LOSS_LABEL}: {losses[-1]:.3f}{trend}")
         if info.message:
-            self.query_one("#training-status", Static).update(info.message)
+            # Issue 12: the message may name the model ("llama [/x]"): plain text, not markup.
+            self.query_one("#training-status", Static).update(plain_line(info.message))
 
     def show_cancelled(self, failed: bool = False) -> None:
         """Training stopped: say what is kept and how to go on."""
