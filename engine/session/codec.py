@@ -13,6 +13,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from engine.file_limits import MAX_SESSION_FILE_BYTES, FileTooLarge
 from engine.session.errors import SessionError, SessionSaveError
 from engine.session.migration import migrate
 from engine.session.models import Session
@@ -99,6 +100,16 @@ def encode_session(session: Session, path: Path | str | None = None) -> bytes:
     again here means an invalid session is refused before it can replace a good file.
     """
     data = redact_secrets(session.to_json_bytes())
+    if len(data) > MAX_SESSION_FILE_BYTES:  # issue 12: never write what would not be read
+        too_large = FileTooLarge(path or "session", len(data), MAX_SESSION_FILE_BYTES)
+        raise SessionSaveError(
+            "the session is too large",
+            path=path,
+            message=(
+                f"Not saved: the session would be {too_large.strerror.removeprefix('too large: ')}"
+                ". The file on disk was not changed."
+            ),
+        )
     try:
         decode_session(data, path)
     except SessionError as error:

@@ -97,3 +97,19 @@ async def test_a_model_name_with_markup_in_a_progress_message(tmp_path: Path) ->
         await wait_until(pilot, lambda: "llama" in str(status.render()))
         assert message in str(status.render())
     gate.set()
+
+
+def test_a_session_too_large_to_read_back_is_not_written(tmp_path: Path) -> None:
+    # Found after the fixes: the store could write a file over the read limit, which every
+    # later start would then list as "too large" (a 32x32 map's policies grow that big).
+    from engine.session.codec import decode_session
+    from engine.session.errors import SessionSaveError
+
+    session = decode_session(sample_bytes(4, 1))
+    store = SessionStore(tmp_path)
+    store.save(session)
+    before = (tmp_path / f"{session.id}.json").read_bytes()
+    session.rounds[0].hyperparameters = {"padding": "x" * (17 * 1024 * 1024)}
+    with pytest.raises(SessionSaveError, match="the limit is 16 MB"):
+        store.save(session)
+    assert (tmp_path / f"{session.id}.json").read_bytes() == before
