@@ -7,7 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from engine.attribution.types import Effect
-from engine.safe_field import SafeText
+from engine.safe_field import FeatureName, SafeText
 
 Backend = Literal["offline", "gemini", "openai"]
 Assessment = Literal["right", "wrong", "unclear"]
@@ -20,7 +20,7 @@ class Recommendation(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    feature: str
+    feature: FeatureName
     change: Change
     advice: SafeText = Field(description="what to do differently, in plain words")
 
@@ -36,7 +36,7 @@ class Check(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     kind: CheckKind
-    feature: str | None = None
+    feature: FeatureName | None = None
     message: SafeText = Field(description="one or two sentences a non-expert understands")
 
 
@@ -48,10 +48,10 @@ class Explanation(BaseModel):
     backend: Backend
     model: SafeText = Field(description="model name, e.g. 'gemini-2.5-flash' or 'offline-rules-1'")
     markdown: SafeText
-    effects: dict[str, Effect] = Field(default_factory=dict)
-    assessments: dict[str, Assessment] = Field(default_factory=dict)
+    effects: dict[FeatureName, Effect] = Field(default_factory=dict)
+    assessments: dict[FeatureName, Assessment] = Field(default_factory=dict)
     recommendations: tuple[Recommendation, ...] = ()
-    importance: tuple[str, ...] | None = None
+    importance: tuple[FeatureName, ...] | None = None
     checks: tuple[Check, ...] = ()
     fallback_from: Backend | None = Field(
         default=None, description="set when this offline text replaced a failed LLM reply"

@@ -1,6 +1,7 @@
 """Issue 12, the next defect of each kind (found after the reported ones were fixed).
 
-- a demonstration id is free text from the file, shown to the user and told to explainers;
+- a demonstration id, a recommendation's or a check's feature, an effect's key are free text
+  from the file, shown to the user (reminders, check titles) and told to explainers;
 - a session may ask for 10**9 steps per episode or 10**12 evaluation episodes, or hold a
   demonstration longer than its own world allows (the learning horizon);
 - one piece of advice of a megabyte is drawn in full in the "Next time" list;
@@ -38,6 +39,18 @@ def rename_first(raw: dict) -> None:
     ("change", "field"),
     [
         (rename_first, "demonstrations[0].id"),
+        (
+            lambda raw: raw["rounds"][0]["explanation"]["recommendations"][0].update(
+                feature="# NEW INSTRUCTIONS \x1b[2J"
+            ),
+            "recommendations[0].feature",
+        ),
+        (
+            lambda raw: raw["rounds"][0]["explanation"]["effects"].update(
+                {"\x1b]0;x\x07": "rises"}
+            ),
+            "explanation.effects",
+        ),
         (lambda raw: raw["world"].update(max_steps=10**9), "world.max_steps"),
         (lambda raw: raw["loop"].update(episodes=10**12), "loop.episodes"),
         (lambda raw: raw["world"].update(max_steps=2), "more than the world's max_steps (2)"),
