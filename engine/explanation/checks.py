@@ -266,5 +266,8 @@ def check_explanation(
         _effect_checks(explanation, summary)
         + _advice_checks(explanation)
         + _importance_checks(explanation, summary)
-        + number_checks(explanation.markdown, figures)
+        + number_checks(
+            "\n".join([explanation.markdown, *(r.advice for r in explanation.recommendations)]),
+            figures,
+        )
     )
