@@ -235,11 +235,12 @@ def explainer_settings(choice: str | None):  # -> ExplainerSettings (imported la
 def run_tui(args: argparse.Namespace) -> int:
     """Start the app; with `--session`, check the file first (never start on a bad one)."""
     explainer = explainer_settings(None)
-    if args.session is not None:
+    if args.sessions_dir is not None or args.session is not None:
         from engine.session import SessionStore
 
-        store = SessionStore(args.sessions_dir)
-        store.load(store.resolve(args.session))  # raises SessionError naming the file
+        store = SessionStore(args.sessions_dir)  # issue 12: a folder name no system accepts
+        if args.session is not None:
+            store.load(store.resolve(args.session))  # raises SessionError naming the file
     try:
         from wumpus_tui.app import run_app
     except ImportError as error:
@@ -298,6 +299,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _describe(error: BaseException) -> str:
     """An error as one line: its message, or its type when it has none."""
     text = " ".join(str(error).split())
+    # Issue 12: an error may quote a path or a value from outside; no control reaches stderr.
+    text = "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode() for ch in text)
     return text or type(error).__name__
 
 

@@ -7,6 +7,7 @@ imports what it needs when it runs. Results go to stdout, progress and errors to
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -112,6 +113,9 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     """
     from engine.loop.experiment import ExperimentSettings, run_experiment
     from engine.loop.report import format_comparison, format_table, write_violin_plots
+    from engine.session.errors import printable
+
+    _print_anything()
 
     if args.rounds < 0:
         raise UsageError(f"--rounds must be 0 or more, got {args.rounds}")
@@ -187,7 +191,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         tables += [format_comparison(rows, conditions[0], other) for other in conditions[1:]]
         print("\n\n".join(tables))
         if sessions_dir is not None:
-            print(f"\nSession files in {sessions_dir}")
+            print(f"\nSession files in {printable(str(sessions_dir))}")
     if args.plots is not None:  # after the results: a plot failure must not hide them
         try:
             for path in write_violin_plots(sessions, args.plots):
@@ -228,6 +232,7 @@ def run_consistency_command(args: argparse.Namespace) -> int:
     from engine.loop.pipeline import explanation_context
     from engine.session import SessionStore
 
+    _print_anything()
     if args.runs < 2:
         raise UsageError(f"--runs must be 2 or more (agreement needs a pair), got {args.runs}")
     store = SessionStore(getattr(args, "sessions_dir", None))
@@ -302,6 +307,7 @@ def run_sessions_command(args: argparse.Namespace) -> int:
     store = SessionStore(getattr(args, "sessions_dir", None))
     if store.folder.exists() and not store.folder.is_dir():
         raise ValueError(f"--sessions-dir {store.folder}: this is a file, not a folder")
+    _print_anything()
     entries = store.list()
     if args.json:
         print(
@@ -339,6 +345,19 @@ def run_sessions_command(args: argparse.Namespace) -> int:
             print(f"  {printable(entry.path.name)}")
             print(_indented(f"unreadable: {entry.error}"))
     return 0
+
+
+def _print_anything() -> None:
+    """Let stdout print every character, in any encoding (issue 12).
+
+    Why: a file name that is not UTF-8 (kept by Python as a lone surrogate) or a name a
+    Latin-1 terminal cannot show stopped the listing part-way with UnicodeEncodeError; such
+    characters now print as backslash escapes instead.
+    """
+    reconfigure = getattr(sys.stdout, "reconfigure", None)
+    if reconfigure is not None:
+        with contextlib.suppress(ValueError, OSError):
+            reconfigure(errors="backslashreplace")
 
 
 def _handle(path: Path) -> str:

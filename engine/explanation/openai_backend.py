@@ -14,6 +14,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from engine.explanation.http_bounds import bounded_transport
 from engine.explanation.llm import (
     SERVICE_NAMES,
     LLMExplainer,
@@ -81,7 +82,12 @@ def openai_request(settings: ExplainerSettings) -> Request:
             form = RESPONSE_FORMATS[accepted["form"]]
             left = deadline - time.monotonic()
             client = openai.OpenAI(
-                api_key=key, base_url=settings.openai_base_url, timeout=left, max_retries=0
+                api_key=key,
+                base_url=settings.openai_base_url,
+                timeout=left,
+                max_retries=0,
+                # Issue 12: a wall-clock deadline and a decoded-size cap (public option).
+                http_client=openai.DefaultHttpxClient(transport=bounded_transport(left)),
             )
             extra: dict[str, Any] = dict(sampling)
             response_format = _response_format(form, feature_names)

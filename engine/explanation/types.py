@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from engine.attribution.types import Effect
+from engine.safe_field import FeatureName, SafeText
 
 Backend = Literal["offline", "gemini", "openai"]
 Assessment = Literal["right", "wrong", "unclear"]
@@ -19,9 +20,9 @@ class Recommendation(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    feature: str
+    feature: FeatureName
     change: Change
-    advice: str = Field(description="what to do differently, in plain words")
+    advice: SafeText = Field(description="what to do differently, in plain words")
 
 
 class Check(BaseModel):
@@ -35,8 +36,8 @@ class Check(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     kind: CheckKind
-    feature: str | None = None
-    message: str = Field(description="one or two sentences a non-expert understands")
+    feature: FeatureName | None = None
+    message: SafeText = Field(description="one or two sentences a non-expert understands")
 
 
 class Explanation(BaseModel):
@@ -45,12 +46,12 @@ class Explanation(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     backend: Backend
-    model: str = Field(description="model name, e.g. 'gemini-2.5-flash' or 'offline-rules-1'")
-    markdown: str
-    effects: dict[str, Effect] = Field(default_factory=dict)
-    assessments: dict[str, Assessment] = Field(default_factory=dict)
+    model: SafeText = Field(description="model name, e.g. 'gemini-2.5-flash' or 'offline-rules-1'")
+    markdown: SafeText
+    effects: dict[FeatureName, Effect] = Field(default_factory=dict)
+    assessments: dict[FeatureName, Assessment] = Field(default_factory=dict)
     recommendations: tuple[Recommendation, ...] = ()
-    importance: tuple[str, ...] | None = None
+    importance: tuple[FeatureName, ...] | None = None
     checks: tuple[Check, ...] = ()
     fallback_from: Backend | None = Field(
         default=None, description="set when this offline text replaced a failed LLM reply"

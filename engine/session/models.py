@@ -18,7 +18,9 @@ from engine.attribution.types import FeatureSummary
 from engine.demonstrations import Demonstration, now_iso
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Backend, Explanation
+from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
+from engine.text_safety import safe_text
 
 if TYPE_CHECKING:
     from engine.world import WorldConfig
@@ -41,6 +43,13 @@ Choice = Literal["correct", "finish"]
 
 Stage = Literal["sampled", "trained", "evaluated", "attributed", "explained", "reviewed", "rated"]
 """Pipeline and user stages of a round, recorded as they finish so a resume can skip them."""
+
+MAX_STEPS_LIMIT = 10_000
+"""Longest episode limit a session may ask for (issue 12: the schema took any number, and a
+file asking for 10**9 steps hung every evaluation of it)."""
+
+MAX_EPISODES = 1_000_000
+"""Most evaluation episodes a session may ask for (10**12 ran out of memory)."""
 
 _MAP_NAME = re.compile(r"^([1-9][0-9]{0,2})x([1-9][0-9]{0,2})$")
 
@@ -106,7 +115,7 @@ class WorldSettings(BaseModel):
     """Probability that the executed action is drawn uniformly from all four actions."""
     monster_start: Literal["random"] | int = "random"
     """'random' (uniform over the track) or the monster's start cell."""
-    max_steps: int = Field(default=100, ge=1)
+    max_steps: int = Field(default=100, ge=1, le=MAX_STEPS_LIMIT)
     """Episodes are truncated after this many steps (outcome 'timeout')."""
     map_seed: int = 0
     """Seed of a generated map (ignored for 4x4 and 8x8)."""
@@ -125,6 +134,12 @@ class WorldSettings(BaseModel):
                 f"monster_start {start} is outside the {self.map_name} map "
                 f"(cells 0 to {self.ncells - 1})"
             )
+        # Issue 12: one validation. What the world itself refuses ('4x5', '65x65', a monster
+        # start off the track) is refused here too, so a file never loads and then crashes.
+        try:
+            self.to_config()
+        except ValueError as error:
+            raise ValueError(str(error)) from None
         return self
 
     @property
@@ -158,7 +173,7 @@ class LoopSettings(BaseModel):
     """Earlier demonstrations drawn (without replacement) into each later training set."""
     sampling: Sampling = "uniform"
     """How the earlier demonstrations are drawn: 'uniform' or recency-weighted."""
-    episodes: int = Field(default=1000, ge=1)
+    episodes: int = Field(default=1000, ge=1, le=MAX_EPISODES)
     """Episodes sampled to evaluate each round's policy on the true reward."""
     seed: int = 0
     """Base seed of the session; each round's seeds derive from it and are stored."""
@@ -249,6 +264,22 @@ class RoundRecord(BaseModel):
     stages_done: list[Stage] = Field(default_factory=list)
     """Stages finished so far, in order."""
 
+    @field_validator("shap")
+    @classmethod
+    def _known_features(cls, value: list[FeatureSummary] | None) -> list[FeatureSummary] | None:
+        # Issue 12: a name from the file went into the explainer's prompt verbatim
+        # ("# NEW INSTRUCTIONS ..."); a session may name only the five features, once each.
+        from engine.features import FEATURE_NAMES
+
+        names = [item.name for item in value or ()]
+        for name in names:
+            if name not in FEATURE_NAMES:
+                shown = repr(name) if len(name) <= 40 else repr(name[:37]) + "..."
+                raise ValueError(f"{shown} is not one of the features {', '.join(FEATURE_NAMES)}")
+        if len(set(names)) != len(names):
+            raise ValueError("names a feature twice")
+        return value
+
     @field_validator("hyperparameters")
     @classmethod
     def _plain_settings(cls, value: dict[str, Any]) -> dict[str, Any]:
@@ -261,7 +292,7 @@ class Interview(BaseModel):
 
     model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
 
-    answers: dict[str, str] = Field(default_factory=dict)
+    answers: dict[str, SafeText] = Field(default_factory=dict)
     """Answer per question key; unanswered questions are absent."""
     completed_at: str | None = None
     """ISO 8601 time the interview was finished."""
@@ -316,7 +347,7 @@ class Session(BaseModel):
         # C1 controls too (issue 7): U+009B is a terminal's CSI, and listings print names.
         if any(unicodedata.category(ch) == "Cc" for ch in value):
             raise ValueError("the name contains control characters")
-        return value
+        return safe_text(value)  # issue 12: bidi overrides (U+202E) are dropped too
 
     @model_validator(mode="after")
     def _consistent(self) -> Session:

@@ -51,6 +51,14 @@ def check_session(session: Session) -> None:
                 )
             )
         seen.setdefault(demo.id, i)
+        if len(demo.steps) > session.world.max_steps:  # issue 12: the horizon of learning
+            problems.append(
+                (
+                    f"{where}.steps",
+                    f"has {len(demo.steps)} steps, more than the world's max_steps "
+                    f"({session.world.max_steps})",
+                )
+            )
         for j, step in enumerate(demo.steps):
             check_cell(f"{where}.steps[{j}].agent", step.agent)
             check_cell(f"{where}.steps[{j}].monster", step.monster)
@@ -97,6 +105,8 @@ def _check_policy(
     if len(policy) != ncells:
         problems.append((field, f"has {len(policy)} rows, expected {ncells} (one per agent cell)"))
         return
+    if all(len(row) == ncells and min(row) >= 0 and max(row) <= 3 for row in policy):
+        return  # the common case at C speed (issue 12: listing 10,000 files)
     for row_index, row in enumerate(policy):
         if len(row) != ncells:
             problems.append(
