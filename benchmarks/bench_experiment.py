@@ -3,7 +3,10 @@
 Targets (issue 5): `wumpus-tui experiment --slip 0 0.1 0.2 --rounds 2` in <= 15 s with
 start-up included (the real console command, timed in a subprocess); one round <= 1 s warm.
 Serial (`--workers 1`) and parallel (`--workers 2`) runs are timed in the same run and their
-ratio printed, since the two shared cores make absolute times drift.
+ratio printed, since the two shared cores make absolute times drift. Issue 11: the 10-seed
+loop of both conditions (`--seeds 0..9 --exact --condition explained none`, 90 rounds per
+condition) in <= 60 s per condition on two cores, against the summed training time of its
+rounds (the work a single process would do serially).
 """
 
 from __future__ import annotations
@@ -78,6 +81,19 @@ def main() -> None:
         ratio = results[(label, 1)] / results[(label, 2)]
         print(f"serial / parallel wall-time ratio, {label}: {ratio:.2f}x")
 
+    start = time.perf_counter()
+    loop = [*COMMAND[:5], "--seeds", *map(str, range(10)), "--exact"]
+    loop += ["--condition", "explained", "none", "--json", "--workers", "2"]
+    done = subprocess.run([*_console_command(), *loop], capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - start
+    data = json.loads(done.stdout)
+    train = sum(row["train_seconds"] for row in data["rows"])
+    per_condition = wall / 2
+    print_table(
+        "10-seed loop, explained and none (180 rounds, exact evaluation, 2 workers)",
+        ["wall s", "per condition s", "sum train s", "wall / train", "target s", "verdict"],
+        [[wall, per_condition, train, wall / train, 60.0, verdict(per_condition <= 60.0)]],
+    )
     times = time_round()
     median = statistics.median(times)
     print_table(

@@ -222,3 +222,23 @@ def test_consistency_on_an_untrained_session_is_a_clear_failure(
 ) -> None:
     assert main(["consistency", str(EXAMPLES / "example-slip-0.json")]) == 1
     assert "no round with Shapley values" in capsys.readouterr().err
+
+
+def test_experiment_compares_conditions_and_learners(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["experiment", "--slip", "0", "--rounds", "1", "--seeds", "0", "1", "--exact"]
+    argv += ["--condition", "explained", "none", "--learner", "paper"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "condition explained" in out and "condition none" in out and "learner paper" in out
+    assert "Win rate explained − none, paired by seed" in out
+    assert "Round 1, averaged over the slip levels" in out
+
+
+@pytest.mark.parametrize(
+    ("flag", "value"), [("--failure-weight", "-1"), ("--recency-weight", "1e9")]
+)
+def test_experiment_refuses_bad_weights(
+    flag: str, value: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["experiment", flag, value]) == 2
+    assert flag in capsys.readouterr().err

@@ -54,3 +54,21 @@ def test_bad_versions(version: int, words: str) -> None:
         migrate({"schema_version": version}, "/x/s.json")
     assert info.value.field == "schema_version"
     assert "/x/s.json" in str(info.value)
+
+
+def test_a_version1_file_says_it_was_trained_by_the_paper_learner(store: SessionStore) -> None:
+    """Schema 2 (issue 11): an older file was trained with equal weights, nothing excluded."""
+    data = make_session(15, rounds=2).model_dump(by_alias=True)
+    data["schema_version"] = 1
+    del data["loop"]["learner"], data["loop"]["failure_weight"], data["loop"]["recency_weight"]
+    for record in data["rounds"]:
+        del record["training_weights"]
+    for demo in data["demonstrations"]:
+        del demo["excluded"]
+    store.folder.mkdir(parents=True)
+    (store.folder / "v1-000001.json").write_bytes(json.dumps(data).encode())
+    session = store.load("v1-000001")
+    assert session.schema_version == 2 and session.loop.learner == "paper"
+    for record in session.rounds:
+        assert record.training_weights == dict.fromkeys(record.training_set, 1.0)
+    assert not any(d.excluded for d in session.demonstrations)
