@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from engine.demonstrations import Demonstration, Step
+from engine.demonstrations import Demonstration
 from engine.planning import NAIVE, OPTIMAL, optimal_policy
-from engine.simulation import demonstration_id
+from engine.simulation import demonstration_id, run_episode
 from engine.world.config import WorldConfig
-from engine.world.dynamics import N_ACTIONS, sample_step
+from engine.world.dynamics import N_ACTIONS
 
 LEFT, DOWN, RIGHT, UP = range(4)
 
@@ -84,51 +84,25 @@ def play_like_a_person(
     round_index: int,
 ) -> Demonstration:
     """One game by `person` (stalled: waits at the start, no key astray, until the limit)."""
-    world_map = config.world_map
     policy = optimal_policy(config, NAIVE if careless else OPTIMAL)
-    agent = world_map.start
-    if config.monster_start == "random":
-        monster = int(world_map.track[int(rng.integers(len(world_map.track)))])
-    else:
-        monster = int(config.monster_start)
-    steps: list[Step] = []
-    outcome: str | None = None
-    while outcome is None:
+
+    def choose(agent: int, monster: int) -> int:
         meant = int(policy[agent, monster])
         wait = _edge_wait(config, agent)
-        if (stalled and wait is not None) or (
+        if stalled and wait is not None:
+            meant = wait
+        elif (
             wait is not None
             and _distance(config, agent, monster) == 2
             and rng.random() < person.hesitation
         ):
-            meant = wait
-        pressed = meant
+            meant = wait  # let it pass (next to it, a wait could be caught)
         if not stalled and rng.random() < person.wrong_key_rate:
-            pressed = int((meant + 1 + rng.integers(N_ACTIONS - 1)) % N_ACTIONS)
-        executed, new_agent, new_monster, outcome, reward = sample_step(
-            world_map, config.slip, agent, monster, pressed, rng
-        )
-        steps.append(
-            Step(
-                agent=agent,
-                monster=monster,
-                intended_action=pressed,
-                executed_action=executed,
-                reward=reward,
-            )
-        )
-        agent, monster = new_agent, new_monster
-        if outcome is None and len(steps) >= config.max_steps:
-            outcome = "timeout"
-    return Demonstration(
-        id=demo_id,
-        round=round_index,
-        steps=tuple(steps),
-        final_agent=agent,
-        final_monster=monster,
-        outcome=outcome,
-        source="human",
-        **{"return": float(sum(s.reward for s in steps))},
+            return int((meant + 1 + rng.integers(N_ACTIONS - 1)) % N_ACTIONS)
+        return meant
+
+    return run_episode(
+        config, choose, rng, demo_id=demo_id, round_index=round_index, source="human"
     )
 
 

@@ -8,6 +8,7 @@ person's in the session file.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -26,17 +27,21 @@ def demonstration_id(index: int) -> str:
     return f"d{index:03d}"
 
 
-def play_episode(
+KeyChoice = Callable[[int, int], int]
+"""`choose(agent_cell, monster_cell) -> action`: the key a demonstrator presses in a state."""
+
+
+def run_episode(
     config: WorldConfig,
-    policy: np.ndarray,
+    choose: KeyChoice,
     rng: np.random.Generator,
     *,
-    random_action_rate: float = 0.0,
     demo_id: str = "d000",
     round_index: int = 0,
     source: DemonstrationSource = "human",
 ) -> Demonstration:
-    """Play one episode of `policy[agent, monster]`, pressing a random key on a share of steps."""
+    """Play one episode, pressing `choose(agent, monster)` on every step, with the world's
+    own step rules (`sample_step`); `choose` may draw from the same `rng`."""
     world_map = config.world_map
     agent = world_map.start
     if config.monster_start == "random":
@@ -46,9 +51,7 @@ def play_episode(
     steps: list[Step] = []
     outcome: str | None = None
     while outcome is None:
-        intended = int(policy[agent, monster])
-        if random_action_rate and rng.random() < random_action_rate:
-            intended = int(rng.integers(N_ACTIONS))
+        intended = choose(agent, monster)
         executed, new_agent, new_monster, outcome, reward = sample_step(
             world_map, config.slip, agent, monster, intended, rng
         )
@@ -74,6 +77,27 @@ def play_episode(
         source=source,
         **{"return": float(sum(s.reward for s in steps))},
     )
+
+
+def play_episode(
+    config: WorldConfig,
+    policy: np.ndarray,
+    rng: np.random.Generator,
+    *,
+    random_action_rate: float = 0.0,
+    demo_id: str = "d000",
+    round_index: int = 0,
+    source: DemonstrationSource = "human",
+) -> Demonstration:
+    """Play one episode of `policy[agent, monster]`, pressing a random key on a share of steps."""
+
+    def choose(agent: int, monster: int) -> int:
+        intended = int(policy[agent, monster])
+        if random_action_rate and rng.random() < random_action_rate:
+            intended = int(rng.integers(N_ACTIONS))
+        return intended
+
+    return run_episode(config, choose, rng, demo_id=demo_id, round_index=round_index, source=source)
 
 
 def simulate_demonstrations(

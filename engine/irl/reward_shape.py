@@ -63,12 +63,3 @@ class RewardShape:
 
         cost = -self.ordinary_bound * torch.sigmoid(raw - self.offset)
         return torch.where(terminal, free, cost)
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain values (for tests and reports)."""
-        return {
-            "bound": self.bound,
-            "time_never_pays": self.time_never_pays,
-            "ordinary_bound": self.ordinary_bound,
-            "offset": self.offset,
-        }
