@@ -20,17 +20,16 @@ from engine.explanation.catalogue import (
     grid_direction,
 )
 from engine.explanation.context import OUTCOME_WORDS, ExplanationContext
+from engine.explanation.offline_words import (
+    details_lines,
+    results_text,
+    share,
+    title,
+    training_games_text,
+)
 from engine.explanation.types import Assessment, Backend, Change, Explanation, Recommendation
 
 OFFLINE_MODEL = "offline-rules-1"
-
-_TITLES = {
-    "distance_to_goal": "Distance to the goal",
-    "distance_to_hole": "Distance to the nearest hole",
-    "monster_location": "Where the monster is",
-    "distance_to_monster": "Distance to the monster",
-    "agent_location": "Where the agent is",
-}
 
 _ADVICE: dict[tuple[str, ...], str] = {
     ("distance_to_monster", "farther"): (
@@ -95,16 +94,6 @@ def _change_for(intent: Effect) -> Change:
     return "closer" if intent == "falls" else "farther"
 
 
-def _title(name: str) -> str:
-    """A feature's heading in plain words."""
-    return _TITLES.get(name, name.replace("_", " ").capitalize())
-
-
-def _share(item: FeatureSummary, total: float) -> str:
-    """The feature's share of the total importance, as a percentage."""
-    return f"{item.mean_abs / total:.0%}" if total > 0 else "0%"
-
-
 _NEGLIGIBLE_READINGS: dict[NegligibleReason, str] = {
     "mixed": (
         "the agent's reward depends on this, but in no clear direction yet: it rises in some "
@@ -120,16 +109,11 @@ def _why_negligible(item: FeatureSummary, total: float) -> NegligibleReason:
     return negligible_reason(item.direction, item.mean_abs, total)
 
 
-def _direction_number(item: FeatureSummary) -> str:
-    """The direction statistic for the details part: −1 to +1, or 'not defined'."""
-    return "not defined" if item.direction is None else f"{item.direction:+.2f}"
-
-
 def _reading(item: FeatureSummary, intent: Effect | None, total: float) -> str:
     """One bullet of 'what the values say': the effect in words, and whether it is right.
 
     Plain words only (DESIGN §8): the numbers go to the details part and the chart."""
-    head = f"- **{_title(item.name)}** ({_share(item, total)} of what it pays attention to): "
+    head = f"- **{title(item.name)}** ({share(item, total)} of what it pays attention to): "
     if item.effect == "negligible":
         text = _NEGLIGIBLE_READINGS[_why_negligible(item, total)]
         if item.name in _WANTED:
@@ -158,32 +142,6 @@ def _reading(item: FeatureSummary, intent: Effect | None, total: float) -> str:
             "so this is neither right nor wrong on its own."
         )
     return head + text
-
-
-def _results(evaluation: EvaluationResult, previous: tuple[EvaluationResult, ...]) -> str:
-    """The round's results in words, with the trend against the round before."""
-    games = (
-        "In every possible game"
-        if evaluation.episodes == 0
-        else (f"In {evaluation.episodes} test games")
-    )
-    text = (
-        f"{games} the agent won {evaluation.win_rate:.0%} of the time, was eaten by the monster "
-        f"in {evaluation.eaten_rate:.0%}, fell into a hole in {evaluation.hole_rate:.0%} and "
-        f"ran out of moves in {evaluation.timeout_rate:.0%} (average points per game: "
-        f"{evaluation.mean_return:.1f})."
-    )
-    if previous:
-        before = previous[-1].win_rate
-        now = evaluation.win_rate
-        if abs(now - before) < 0.005:
-            text += f" The win rate is the same as last round ({before:.0%})."
-        else:
-            word = "up" if now > before else "down"
-            text += f" The win rate is {word} from {before:.0%} last round."
-    if evaluation.win_rate < 0.5:
-        text += " It does not play well yet."
-    return text
 
 
 def _advice(feature: str, change: Change, slip: float, *, loss: str | None = None) -> str | None:
@@ -280,44 +238,6 @@ def offline_recommendations(
     return tuple(sorted(out.values(), key=lambda rec: -_cost(rec, evaluation, shares)))
 
 
-def _training_games(context: ExplanationContext) -> str:
-    """How the training games ended, and the games left out, in a sentence or two."""
-    counts = context.training_outcomes
-    total = sum(counts.values())
-    text = ""
-    if total:
-        won = counts.get("goal", 0)
-        text = f"The agent learned from {total} of your games; {won} of them reached the goal."
-        lost = [
-            f"{counts[o]} {OUTCOME_WORDS[o]}"
-            for o in ("eaten", "hole", "timeout")
-            if counts.get(o, 0)
-        ]
-        if lost:
-            text += f" Of the others, {', '.join(lost)}; those count less than a won game."
-    if context.excluded_games:
-        names = ", ".join(context.excluded_games)
-        text += f" You left {names} out of learning, so the agent did not learn from them."
-    return text.strip()
-
-
-def _details(summary: tuple[FeatureSummary, ...], total: float) -> list[str]:
-    """The numbers behind the words, for whoever wants them (a details part, DESIGN §8)."""
-    lines = [
-        "## Details",
-        "",
-        "Importance is each feature's share of the average absolute Shapley value; direction "
-        "runs from −1 (the score falls as the value grows) to +1 (it rises).",
-        "",
-    ]
-    for item in summary:
-        lines.append(
-            f"- {_title(item.name)}: importance {_share(item, total)}, direction "
-            f"{_direction_number(item)}, read as {item.effect}"
-        )
-    return lines
-
-
 def offline_explanation(context: ExplanationContext) -> Explanation:
     """The deterministic explanation of `context` (see the module docstring), checks attached."""
     from engine.explanation.checks import check_explanation
@@ -325,7 +245,7 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
     catalogue = feature_catalogue()
     summary = context.summary
     total = sum(item.mean_abs for item in summary)
-    meaning = [f"- **{_title(item.name)}**: {catalogue.description(item.name)}" for item in summary]
+    meaning = [f"- **{title(item.name)}**: {catalogue.description(item.name)}" for item in summary]
     by_importance = sorted(summary, key=lambda item: -item.mean_abs)
     readings = [_reading(item, catalogue.intent_of(item.name), total) for item in by_importance]
     recommendations = offline_recommendations(
@@ -344,7 +264,7 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
         "show it, mistakes included. A game that went wrong by accident can be left out "
         "of learning."
     )
-    games = _training_games(context)
+    games = training_games_text(context)
     markdown = "\n".join(
         [
             "## What each feature means",
@@ -357,14 +277,14 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
             "",
             *readings,
             "",
-            _results(context.evaluation, context.previous),
+            results_text(context.evaluation, context.previous),
             *(["", games] if games else []),
             "",
             "## What to change in the demonstrations",
             "",
             *changes,
             "",
-            *_details(summary, total),
+            *details_lines(summary, total),
         ]
     )
     explanation = Explanation(

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
 from engine.errors import Cancelled
+from engine.loop.explanation_context import explanation_context
 from engine.loop.sampling import derive_seed, training_draw
 from engine.loop.trained_round import (
     learner_settings,
@@ -26,7 +27,6 @@ from engine.session.models import RoundRecord, Session, ShapValues
 from engine.session.status import round_complete
 
 if TYPE_CHECKING:
-    from engine.explanation import ExplanationContext
     from engine.explanation.base import Explainer
     from engine.irl import IRLSettings, LearnedReward
 
@@ -368,38 +368,6 @@ def _attribute(run: _Run) -> None:
             base_value=float(attribution.base_value),
         )
     run.report("attribute", 1.0, "Computed the Shapley values")
-
-
-def explanation_context(session: Session, index: int) -> ExplanationContext:
-    """What an explainer is told about round `index` (its SHAP summary, results, history).
-
-    Used by the pipeline and by the consistency test, so both ask about the same numbers.
-    Raises ValueError when the round has no SHAP summary or evaluation yet.
-    """
-    from engine.explanation import ExplanationContext
-
-    record = session.rounds[index]
-    if record.shap is None or record.evaluation is None:
-        raise ValueError(
-            f"round {index} of session {session.id} has no Shapley values or results yet"
-        )
-    previous = tuple(r.evaluation for r in session.rounds[:index] if r.evaluation is not None)
-    weights = record.training_weights
-    outcomes: dict[str, int] = {}
-    for demo_id in record.training_set:
-        if weights.get(demo_id, 1.0) > 0:
-            outcome = session.demonstration(demo_id).outcome
-            outcomes[outcome] = outcomes.get(outcome, 0) + 1
-    excluded = tuple(session.game_label(d.id) for d in session.demonstrations if d.excluded)
-    return ExplanationContext(
-        world=session.world.to_config(),
-        summary=tuple(record.shap),
-        evaluation=record.evaluation,
-        round_number=index,
-        previous=previous,
-        training_outcomes=outcomes,
-        excluded_games=excluded,
-    )
 
 
 def _explain(run: _Run) -> None:
