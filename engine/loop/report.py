@@ -7,6 +7,7 @@ matplotlib is imported only inside `write_violin_plots`, with the Agg backend (n
 from __future__ import annotations
 
 import statistics
+import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -56,7 +57,7 @@ def format_table(rows: Sequence[Mapping[str, Any]], *, title: str = "") -> str:
             str(rnd),
             *(
                 f"{_cell(wins.get((s, rnd), []), 2)} "
-                f"({_cell(returns.get((s, rnd), []), 1, interval=False)})"
+                f"({_cell(returns.get((s, rnd), []), 0 if len(seeds) > 1 else 1, interval=False)})"
                 for s in slips
             ),
         ]
@@ -68,7 +69,7 @@ def format_table(rows: Sequence[Mapping[str, Any]], *, title: str = "") -> str:
         return "  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()
 
     seeds_text = ", ".join(str(s) for s in seeds)
-    lines = [title] if title else []
+    lines = textwrap.wrap(title, 80) if title else []
     lines += [
         f"Win rate (mean return) by round; seed{'s' if len(seeds) > 1 else ''} {seeds_text}"
         + (", mean [95% interval] over seeds" if len(seeds) > 1 else ""),
