@@ -82,8 +82,8 @@ def test_the_explanations_help(rows: list[dict[str, Any]]) -> None:
     0.1 and 0.2 ([0.00, 0.07] at slip 0). DESIGN §13 asks 0.15 by round 2: not met, because
     the people learner gets `none` itself to 0.97 at slip 0 by round 2 (it learns from the
     naive games that won), which leaves at most 0.03 there. Weighting corrections more
-    (recency 12) reaches 0.15 but makes a simulated person's own corrections unstable
-    (test_loop_people.py then fails): the product keeps the people-safe weights."""
+    (recency 6 or 10) gives 0.11-0.12 and makes a simulated person's own corrections
+    unstable (test_loop_people.py then fails): the product keeps the people-safe weights."""
     difference = paired_difference(rows, "explained", "none")
     for slip in OPTIMUM:
         assert difference[(slip, 1)].low > 0, _shown(rows)
