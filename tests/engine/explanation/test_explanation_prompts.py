@@ -94,9 +94,12 @@ def test_prompts_load_from_the_built_wheel(tmp_path: Path) -> None:
         archive.extractall(site)
     root = str(ROOT)
     script = (
-        "import importlib.resources, json, sys\n"
-        # The editable install's .pth puts the checkout on sys.path: take it off.
-        f"sys.path[:] = [{str(site)!r}] + [p for p in sys.path if not p.startswith({root!r})]\n"
+        "import importlib.resources, json, os, sys\n"
+        # The editable install's .pth puts the checkout on sys.path: take that entry off, and
+        # only that one. A virtualenv inside the checkout (`python3 -m venv .venv`, the
+        # README's set-up) has its site-packages under the checkout too, and must stay.
+        f"sys.path[:] = [{str(site)!r}] + [p for p in sys.path"
+        f" if not os.path.isdir(os.path.join(p, 'engine', 'session'))]\n"
         "from engine.explanation.prompts import read_prompt\n"
         "import engine\n"
         "files = importlib.resources.files('engine.prompts')\n"
@@ -113,7 +116,8 @@ def test_prompts_load_from_the_built_wheel(tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
     loaded = json.loads(run.stdout.strip().splitlines()[-1])
     assert loaded["engine"].startswith(str(site))
-    assert not any(p.startswith(root) for p in loaded["path"])
+    assert root not in loaded["path"]  # the checkout itself is off the path
+    assert not any(Path(p, "engine", "session").is_dir() for p in loaded["path"][1:])
     assert str(site / "engine" / "prompts") in loaded["files"]  # read from the package
     assert loaded["manual"] == (ROOT / "prompts" / "manual.md").read_text(encoding="utf-8")
     assert loaded["explanation"] == (ROOT / "prompts" / "explanation.md").read_text(
