@@ -12,6 +12,7 @@ from tests.tui.fakes import fake_round_runner
 from wumpus_tui.screens.confirm import ConfirmScreen
 from wumpus_tui.screens.demonstration import DemonstrationScreen
 from wumpus_tui.screens.help import HelpScreen
+from wumpus_tui.screens.home import HomeScreen
 from wumpus_tui.screens.interview import InterviewScreen
 from wumpus_tui.screens.rating import RatingScreen
 from wumpus_tui.screens.replay import ReplayScreen
@@ -156,12 +157,40 @@ async def test_escape_is_never_destructive_while_playing(sessions_dir: Path) -> 
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("n", "enter")
         await play_one(pilot, app)
-        await pilot.press("right")
+        await pilot.press("space", "right")
         steps = len(app.screen.episode.steps)
-        await pilot.press("escape", "escape")
+        assert steps == 1
+        await pilot.press("escape")  # asks first (issue 13) ...
+        assert isinstance(app.screen, ConfirmScreen)
+        assert "not kept" in str(app.screen.query_one("#confirm-message").render())
+        await pilot.press("escape")  # ... and a second Esc (or n) answers no
         assert isinstance(app.screen, DemonstrationScreen)
         assert len(app.screen.episode.steps) == steps
         assert len(app.session.demonstrations) == 1
+
+
+async def test_escape_then_yes_leaves_for_home_with_the_games_saved(sessions_dir: Path) -> None:
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "enter")
+        await play_one(pilot, app)
+        await pilot.press("space", "right", "escape", "y")
+        assert isinstance(app.screen, HomeScreen)
+        (saved,) = SessionStore(sessions_dir).list()
+        assert saved.status.describe() == "Demonstration 2 of 15"
+
+
+async def test_q_during_a_game_asks_before_dropping_it(sessions_dir: Path) -> None:
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "enter", "right", "q")
+        assert isinstance(app.screen, ConfirmScreen)
+        await pilot.press("n")
+        assert isinstance(app.screen, DemonstrationScreen) and app.is_running
+        assert len(app.screen.episode.steps) == 1
+        await pilot.press("q", "y")
+        await wait_until(pilot, lambda: not app.is_running)
+    assert app.farewell is not None and "not kept" in app.farewell
 
 
 async def test_all_move_keys_move(sessions_dir: Path) -> None:

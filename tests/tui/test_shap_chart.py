@@ -1,11 +1,12 @@
-"""The Shapley chart says, in a word, how each feature moves the reward, or why it does not."""
+"""The Shapley chart says, in its own words, what each feature does to the agent (issue 13)."""
 
 from __future__ import annotations
 
 from rich.console import Console
 
 from engine.attribution.types import FeatureSummary
-from wumpus_tui.widgets.shap_chart import bar, shap_table
+from engine.explanation.offline import _TITLES as EXPLANATION_TITLES
+from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, bar, shap_table
 
 
 def _item(name: str, mean_abs: float, effect: str, rho: float | None) -> FeatureSummary:
@@ -14,36 +15,82 @@ def _item(name: str, mean_abs: float, effect: str, rho: float | None) -> Feature
     )
 
 
-def _rows(summary: list[FeatureSummary]) -> list[str]:
-    console = Console(width=60, record=True, color_system=None)
+def _text(summary: list[FeatureSummary], width: int = 40) -> str:
+    console = Console(width=width, record=True, color_system=None)
     console.print(shap_table(summary))
-    return [line.rstrip() for line in console.export_text().splitlines()[1:]]
+    return console.export_text()
 
 
-def test_directions_in_words_most_important_first() -> None:
-    rows = _rows(
+def _pairs(text: str) -> list[tuple[str, str]]:
+    """(feature name, effect words) per feature, most important first."""
+    lines = [line.rstrip() for line in text.splitlines() if line.strip()]
+    return [(lines[i][12:].strip(), lines[i + 1].strip()) for i in range(0, len(lines), 2)]
+
+
+def test_distances_in_the_charts_own_words_with_marks_not_colour() -> None:
+    text = _text(
         [
-            _item("distance_to_goal", 1.0, "falls", -0.9),
-            _item("distance_to_hole", 3.0, "negligible", 0.1),  # big but no clear sign
-            _item("distance_to_monster", 0.1, "negligible", 0.8),  # clear sign, too small
-            _item("agent_location", 1.5, "rises", 0.5),
-            _item("monster_location", 0.9, "negligible", None),  # did not vary: no sign
+            _item("distance_to_goal", 3.0, "falls", -0.9),
+            _item("distance_to_hole", 2.0, "falls", -0.8),
+            _item("distance_to_monster", 1.0, "rises", 0.7),
         ]
     )
-    assert [row.split()[0:2] for row in rows] == [
-        ["to", "hole"],
-        ["agent", "cell"],
-        ["to", "goal"],
-        ["monster", "cell"],
-        ["to", "monster"],
+    assert _pairs(text) == [
+        ("Distance to the goal", "pulls toward the goal ✓"),
+        ("Distance to the nearest hole", "pushes toward the hole ✗"),
+        ("Distance to the monster", "keeps clear of the monster ✓"),
     ]
-    assert rows[3].endswith("· unclear")
-    assert rows[0].endswith("· mixed") and "46%" in rows[0]
-    assert rows[1].endswith("↑ rises") and rows[2].endswith("↓ falls")
-    assert rows[4].endswith("· weak")
+    assert "rises" not in text and "falls" not in text
+
+
+def test_wrong_directions_are_marked_wrong() -> None:
+    pairs = _pairs(
+        _text(
+            [
+                _item("distance_to_goal", 3.0, "rises", 0.9),
+                _item("distance_to_monster", 1.0, "falls", -0.7),
+            ]
+        )
+    )
+    assert pairs == [
+        ("Distance to the goal", "pushes away from the goal ✗"),
+        ("Distance to the monster", "pulls toward the monster ✗"),
+    ]
+
+
+def test_no_direction_says_why_and_locations_have_no_mark() -> None:
+    pairs = dict(
+        _pairs(
+            _text(
+                [
+                    _item("distance_to_hole", 3.0, "negligible", 0.1),  # big, no clear sign
+                    _item("agent_location", 1.5, "rises", 0.5),
+                    _item("monster_location", 0.9, "negligible", None),  # did not vary
+                    _item("distance_to_monster", 0.1, "negligible", 0.8),  # too small
+                ]
+            )
+        )
+    )
+    assert pairs["Distance to the nearest hole"].startswith("· mixed")
+    assert pairs["Where the agent is"] == "which square matters"
+    assert pairs["Where the monster is"].startswith("· unclear")
+    assert pairs["Distance to the monster"].startswith("· weak")
+
+
+def test_the_names_are_the_explanations() -> None:
+    assert FEATURE_LABELS == EXPLANATION_TITLES
+
+
+def test_the_chart_fits_the_side_panel() -> None:
+    summary = [
+        _item("distance_to_hole", 3.0, "rises", 0.9),
+        _item("distance_to_monster", 2.0, "rises", 0.9),
+        _item("distance_to_goal", 1.0, "rises", 0.9),
+    ]
+    assert all(len(line.rstrip()) <= 40 for line in _text(summary, width=80).splitlines())
 
 
 def test_bar_lengths_in_eighths() -> None:
-    assert bar(1.0) == "█" * 8
-    assert bar(0.0) == " " * 8
-    assert bar(0.5 + 1 / 64) == "████▏   "
+    assert bar(1.0) == "█" * 6
+    assert bar(0.0) == " " * 6
+    assert bar(0.5 + 1 / 48) == "███▏  "

@@ -30,7 +30,7 @@ class ConfirmScreen(ModalScreen[bool]):
         """The question and the two keys, in words."""
         with Vertical(classes="dialog"):
             yield Static(self.title_text, classes="dialog-title")
-            yield Static(self.message)
+            yield Static(self.message, id="confirm-message")
             yield Static(f"y: {self.yes}    n: {self.no}", classes="dialog-keys")
         yield Footer(compact=True)
 

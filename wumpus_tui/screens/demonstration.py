@@ -9,7 +9,8 @@ read as intended.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from collections.abc import Callable
+from typing import TYPE_CHECKING, ClassVar
 
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
@@ -22,8 +23,25 @@ from wumpus_tui.episode import YOUR_OUTCOME_WORDS, LiveEpisode, episode_seed
 from wumpus_tui.reminders import reminder_text
 from wumpus_tui.widgets.world_grid import WorldGrid
 
+if TYPE_CHECKING:
+    from engine.demonstrations import Demonstration
+
 LEGEND = "A you  M monster  H hole  G goal  S start\n+ monster's path  · ice  X caught"
 """The grid's letters (two lines of at most 44 columns: the panel's width at 80x24)."""
+
+SCORING = "Score: +50 the goal, −1 a step, −10 caught, −5 a hole."
+"""The game's scoring, in the words help uses too (DESIGN §3)."""
+
+NEEDS_A_WIN = (
+    "None of this round's games reached the goal yet. Play one more that does: the agent "
+    "needs at least one good game to learn from."
+)
+"""Said when a round has its games but none it may learn from reached the goal (DESIGN §9)."""
+
+
+def limit_text(max_steps: int) -> str:
+    """The step limit in words ("A game ends after 100 steps.")."""
+    return f"A game ends after {max_steps} steps."
 
 
 class DemonstrationScreen(Screen[None]):
@@ -33,6 +51,12 @@ class DemonstrationScreen(Screen[None]):
         Binding("space,enter", "next_game", "Next game"),
         Binding("space,enter", "train", "Teach the agent"),
         Binding("r", "restart", "Restart game"),
+        Binding("x", "exclude", "Leave out"),
+        Binding("x", "include", "Take back"),
+        Binding("g", "games", "Games"),
+        # Not in the footer (room at 60 columns); help lists it.
+        Binding("escape", "leave", "Home", show=False),
+        Binding("q", "quit_game", "Save & quit"),
     ]
 
     def __init__(self) -> None:
@@ -41,6 +65,8 @@ class DemonstrationScreen(Screen[None]):
         self.last_outcome = "—"
         self.game_over = False
         self.round_complete = False
+        self.last_demo_id: str | None = None
+        """The game that just ended (the one `x` leaves out), while its board is shown."""
         self.episode = self._new_episode()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
@@ -52,7 +78,26 @@ class DemonstrationScreen(Screen[None]):
             return self.round_complete
         if action == "restart":
             return not self.game_over
+        if action in ("exclude", "include"):
+            demo = self._last_demo()
+            return demo is not None and demo.excluded == (action == "include")
+        if action == "games":
+            return self.game_over
         return True
+
+    @property
+    def in_a_game(self) -> bool:
+        """A game has been started and not finished (leaving would drop it)."""
+        return bool(self.episode.steps) and not self.game_over
+
+    def _last_demo(self) -> Demonstration | None:
+        """The finished game on screen, while its board is shown."""
+        if not self.game_over or self.last_demo_id is None:
+            return None
+        try:
+            return self.app.session.demonstration(self.last_demo_id)
+        except KeyError:
+            return None
 
     def _new_episode(self) -> LiveEpisode:
         """A fresh episode, seeded by the session and how many came before it."""
@@ -72,6 +117,7 @@ class DemonstrationScreen(Screen[None]):
                 yield Static(id="demo-last")
                 yield Static(LEGEND, id="legend")
                 yield Static(self._goal_text(), id="demo-goal")
+                yield Static(NEEDS_A_WIN, id="demo-needs-win", markup=False)
                 reminder = self._reminder()
                 if reminder:
                     yield Static(reminder, id="demo-reminder", markup=False)
@@ -90,7 +136,8 @@ class DemonstrationScreen(Screen[None]):
         slip = self.app.session.world.slip
         text = (
             "Guide A to G without falling into a hole or meeting the monster. "
-            "To wait a turn, walk into the edge of the map."
+            "To wait a turn, walk into the edge of the map.\n"
+            f"{SCORING} {limit_text(self.app.session.world.max_steps)}"
         )
         if slip > 0:
             text += f"\nThe ice is slippery: about {slip:.0%} of moves go a random way."
@@ -99,13 +146,40 @@ class DemonstrationScreen(Screen[None]):
     def on_mount(self) -> None:
         """Show the counts; the grid has the focus (it owns the movement keys)."""
         self.query_one(WorldGrid).focus()
+        self.last_outcome = self._resumed_outcome()
         self._show_counts()
+
+    def _resumed_outcome(self) -> str:
+        """On a resume, the session's last game (not "—" when games were played)."""
+        session = self.app.session
+        if not session.demonstrations:
+            return "—"
+        demo = session.demonstrations[-1]
+        return f"{session.game_label(demo.id)}, {self._outcome_words(demo)}"
+
+    @staticmethod
+    def _outcome_words(demo: Demonstration) -> str:
+        """ "you reached the goal after 6 steps (score +44)"."""
+        return (
+            f"you {YOUR_OUTCOME_WORDS[demo.outcome]} after {demo.length} "
+            f"step{'s' if demo.length != 1 else ''} (score {demo.return_:+.0f})"
+        )
+
+    def on_screen_resume(self) -> None:
+        """Back from the games list: an exclusion may have changed what the round needs."""
+        if self.game_over:
+            after = session_status(self.app.session)
+            self.round_complete = after.phase not in ("demonstrating", "correcting")
+            self._show_counts()
+            self._show_last()
+        self.refresh_bindings()
 
     def _show_counts(self, steps_only: bool = False) -> None:
         """Update the panel; during a game only the step line changes (a key must be fast)."""
         slipped = "  (the ice slipped!)" if self.episode.slipped else ""
+        taken, limit = len(self.episode.steps), self.episode.config.max_steps
         self.query_one("#demo-steps", Static).update(
-            f"Steps this game: {len(self.episode.steps)}{slipped}"
+            f"Steps this game: {taken} · {limit - taken} left{slipped}"
         )
         if steps_only:
             return
@@ -114,10 +188,13 @@ class DemonstrationScreen(Screen[None]):
         kind = "Demonstration" if status.round == 0 else "Corrective demonstration"
         # While a finished board is on screen the heading still names that game.
         number, done = (given, " (finished)") if self.game_over else (given + 1, "")
-        self.query_one("#demo-heading", Static).update(
-            f"Round {status.round} · {kind} {min(number, needed)} of {needed}{done}"
-        )
+        heading = f"Round {status.round} · {kind} {min(number, needed)} of {needed}{done}"
+        demo = self._last_demo()
+        if demo is not None and demo.excluded:
+            heading = f"Round {status.round} · {kind} left out ({given} of {needed} count)"
+        self.query_one("#demo-heading", Static).update(heading)
         self.query_one("#demo-last", Static).update(f"Last game: {self.last_outcome}")
+        self.query_one("#demo-needs-win").display = status.needs_a_win
 
     def on_world_grid_moved(self, message: WorldGrid.Moved) -> None:
         """One step; when the episode ends, save it and start the next (or train)."""
@@ -140,20 +217,26 @@ class DemonstrationScreen(Screen[None]):
             session.next_demonstration_id(), status.round, app.clock
         )
         app.record_demonstration(demo)
-        self.last_outcome = (
-            f"you {YOUR_OUTCOME_WORDS[demo.outcome]} after {demo.length} "
-            f"step{'s' if demo.length != 1 else ''} (score {demo.return_:+.0f}). Saved."
-        )
+        self.last_demo_id = demo.id
+        self.last_outcome = f"{session.game_label(demo.id)}, {self._outcome_words(demo)}. Saved."
         after = session_status(session)
         # The last game of the round stays on screen too: training starts on Space.
         self.round_complete = after.phase not in ("demonstrating", "correcting")
         self.game_over = True
         grid.state = self.episode.state
         self._show_counts()
-        self.query_one("#demo-last", Static).update(
-            f"Last game: {self.last_outcome}\n{self._next()}"
-        )
+        self._show_last()
         self.refresh_bindings()
+
+    def _show_last(self) -> None:
+        """The finished game's line, whether it is left out, and what Space does."""
+        demo = self._last_demo()
+        out = ""
+        if demo is not None and demo.excluded:
+            out = "\nLeft out: the agent will not learn from this game (x takes it back)."
+        self.query_one("#demo-last", Static).update(
+            f"Last game: {self.last_outcome}{out}\n{self._next()}"
+        )
 
     def _next(self) -> str:
         """What Space does now, in words."""
@@ -176,6 +259,64 @@ class DemonstrationScreen(Screen[None]):
         self.query_one(WorldGrid).state = self.episode.state
         self._show_counts()
         self.refresh_bindings()
+
+    def _set_excluded(self, excluded: bool) -> None:
+        """Leave the finished game out of learning, or take that back; saved at once."""
+        from wumpus_tui.games import set_excluded
+
+        demo = self._last_demo()
+        if demo is None:
+            return
+        set_excluded(self.app.session, demo.id, excluded)
+        self.app.save()
+        after = session_status(self.app.session)
+        self.round_complete = after.phase not in ("demonstrating", "correcting")
+        self._show_counts()
+        self._show_last()
+        self.refresh_bindings()
+
+    def action_exclude(self) -> None:
+        """x after a game: the agent does not learn from it (it stays in the file, marked)."""
+        self._set_excluded(True)
+
+    def action_include(self) -> None:
+        """x again: take the exclusion back."""
+        self._set_excluded(False)
+
+    def action_games(self) -> None:
+        """The list of the session's games (leave games out, or take them back)."""
+        from wumpus_tui.screens.games import GamesScreen
+
+        self.app.push_screen(GamesScreen())
+
+    def action_leave(self) -> None:
+        """Esc: back to the home screen, always after asking (over SSH an arrow key can
+        arrive as Esc plus bytes; a second Esc answers no)."""
+        self._ask_then(self.app.go_home, "Leave for the home screen?", "Leave", always=True)
+
+    async def action_quit_game(self) -> None:
+        """q: save and quit; during a game, only after asking."""
+        self._ask_then(lambda: self.app.call_later(self.app.action_quit), "Quit now?", "Quit")
+
+    def _ask_then(
+        self, then: Callable[[], object], title: str, yes: str, *, always: bool = False
+    ) -> None:
+        """Do `then` at once between games (unless `always`); during a game, after a yes."""
+        if not self.in_a_game and not always:
+            then()
+            return
+        from wumpus_tui.screens.confirm import ConfirmScreen
+
+        def answered(leave: bool | None) -> None:
+            if leave:
+                then()
+
+        message = (
+            "The game you have started is not kept. Every finished game is saved."
+            if self.in_a_game
+            else "Every finished game is saved; you can come back to this session later."
+        )
+        self.app.push_screen(ConfirmScreen(title, message, yes=yes, no="Keep playing"), answered)
 
     def action_restart(self) -> None:
         """Throw the unfinished game away and start it again (finished games are kept)."""

@@ -15,7 +15,9 @@ from textual.screen import Screen
 from textual.widgets import Footer, Markdown, Static
 
 from engine.session import RoundRecord
+from wumpus_tui.games import learned_from_line
 from wumpus_tui.widgets.round_history import RoundHistory
+from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
 from wumpus_tui.widgets.shap_chart import ShapChart
 
 CHECK_TITLES = {
@@ -58,6 +60,7 @@ class ResultsScreen(Screen[None]):
         Binding("c", "correct", "Correct it"),
         Binding("f", "finish", "Finish"),
         Binding("b", "home", "Home"),
+        Binding("g", "games", "Games"),
     ]
 
     def __init__(self, round_index: int, *, finished: bool = False) -> None:
@@ -104,14 +107,12 @@ class ResultsScreen(Screen[None]):
                 if condition != "none":
                     yield Static("What the agent's reward depends on", classes="section")
                     yield ShapChart(record.shap, id="shap")
-                    yield Static(
-                        "rises / falls: how the reward changes as the value grows "
-                        "(for a distance, falls = drawn toward it); mixed: no clear "
-                        "direction; weak: hardly counts; unclear: too few values seen",
-                        classes="chart-note",
-                    )
+                    yield Static(CHART_LEGEND, classes="chart-note", markup=False)
                 yield Static("Rounds so far", classes="section")
                 yield RoundHistory(self.app.session.rounds[: self.round_index + 1], id="history")
+                learned = learned_from_line(self.app.session, record)
+                if learned:
+                    yield Static(learned, id="learned-from", markup=False)
         yield Footer(compact=True)
 
     def on_mount(self) -> None:
@@ -161,6 +162,12 @@ class ResultsScreen(Screen[None]):
     def action_finish(self) -> None:
         """Rate the agent, then the closing interview."""
         self._rate_then("finish")
+
+    def action_games(self) -> None:
+        """The list of the session's games (leave games out of later rounds)."""
+        from wumpus_tui.screens.games import GamesScreen
+
+        self.app.push_screen(GamesScreen())
 
     def action_home(self) -> None:
         """Back to the home screen (everything is saved)."""

@@ -11,14 +11,18 @@ from engine.session import RoundRecord
 
 
 def history_table(rounds: Sequence[RoundRecord]) -> Table:
-    """Round, win rate, mean return, eaten and hole rates, and the user's rating."""
+    """Round, win rate, mean return, eaten, hole and out-of-moves rates, the user's rating.
+
+    "out of moves" (a game that ran to the step limit) has its own column: an agent that stands
+    still loses that way, and the other columns would not show it (issue 11).
+    """
     table = Table(box=None, header_style="bold", pad_edge=False)
-    for name in ("round", "won", "score", "eaten", "hole", "rated"):
+    for name in ("round", "won", "score", "eaten", "hole", "out of\nmoves", "rated"):
         table.add_column(name, justify="right")
     for record in rounds:
         ev = record.evaluation
         if ev is None:
-            table.add_row(str(record.index), "—", "—", "—", "—", "—")
+            table.add_row(str(record.index), "—", "—", "—", "—", "—", "—")
             continue
         table.add_row(
             str(record.index),
@@ -26,6 +30,7 @@ def history_table(rounds: Sequence[RoundRecord]) -> Table:
             f"{ev.mean_return:.1f}",
             f"{ev.eaten_rate:.0%}",
             f"{ev.hole_rate:.0%}",
+            f"{ev.timeout_rate:.0%}",
             f"{record.rating}/7" if record.rating else "—",
         )
     return table

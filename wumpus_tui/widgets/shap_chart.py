@@ -1,7 +1,11 @@
-"""`ShapChart`: the round's Shapley summary as a bar chart of importance with the direction.
+"""`ShapChart`: the round's Shapley summary as bars of importance, each with what it does to
+the agent in the chart's own words ("pulls toward the goal ✓").
 
 Why a text chart: users reach the app over SSH; bars of block characters need no graphics and
-read in monochrome, and the words (rises / falls / mixed / weak) say what the bar cannot.
+read in monochrome. Why words and marks rather than "rises / falls": for a distance, a reward
+that falls as it grows draws the agent toward the thing, and asking a non-expert to invert a
+sign in their head is asking them to misread the chart (issue 13). ✓ and ✗ say right or wrong
+without colour; the feature names are the explanation's.
 """
 
 from __future__ import annotations
@@ -14,33 +18,63 @@ from textual.widgets import Static
 
 from engine.attribution.summary import negligible_reason
 from engine.attribution.types import FeatureSummary
+from engine.features import FEATURE_INTENT
 
 FEATURE_LABELS = {
-    "distance_to_goal": "to goal",
-    "distance_to_hole": "to hole",
-    "monster_location": "monster cell",
-    "distance_to_monster": "to monster",
-    "agent_location": "agent cell",
+    "distance_to_goal": "Distance to the goal",
+    "distance_to_hole": "Distance to the nearest hole",
+    "monster_location": "Where the monster is",
+    "distance_to_monster": "Distance to the monster",
+    "agent_location": "Where the agent is",
 }
-"""Short names for narrow terminals; the explanation uses the full descriptions."""
+"""The features' names, as the explanation text writes them."""
 
-EFFECT_WORDS = {"rises": "↑ rises", "falls": "↓ falls"}
-"""How the reward changes as the feature grows, in a word (with an arrow that repeats it)."""
+PULL_WORDS = {
+    ("distance_to_goal", "falls"): "pulls toward the goal",
+    ("distance_to_goal", "rises"): "pushes away from the goal",
+    ("distance_to_hole", "falls"): "pushes toward the hole",
+    ("distance_to_hole", "rises"): "keeps away from the hole",
+    ("distance_to_monster", "falls"): "pulls toward the monster",
+    ("distance_to_monster", "rises"): "keeps clear of the monster",
+}
+"""What a distance's direction does to the agent: a reward that falls as the distance grows
+draws the agent toward the thing."""
 
-NEGLIGIBLE_WORDS = {"mixed": "· mixed", "unclear": "· unclear", "weak": "· weak"}
+LOCATION_WORDS = {
+    "agent_location": "which square matters",
+    "monster_location": "which square matters",
+}
+"""A location has no right direction (a cell number has no order that matters)."""
+
+NEGLIGIBLE_WORDS = {
+    "mixed": "· mixed: no clear pull",
+    "unclear": "· unclear: too few seen",
+    "weak": "· weak: hardly counts",
+}
 """Why a negligible feature has no direction: its reward rises and falls (mixed), it did not
 vary over the visited states (unclear), or it hardly counts (weak); the explanation says the
 same (`engine.attribution.summary.negligible_reason`)."""
 
+RIGHT, WRONG = "✓", "✗"
+
+LEGEND = f"{RIGHT} pulls the way the game rewards, {WRONG} the wrong way; a longer bar counts more."
+"""The line under the chart."""
+
 
 def effect_word(item: FeatureSummary, total: float) -> str:
-    """The effect column: a direction, or why there is none."""
+    """What the feature does to the agent, with ✓ or ✗ where there is a right direction."""
     if item.effect == "negligible":
         return NEGLIGIBLE_WORDS[negligible_reason(item.direction, item.mean_abs, total)]
-    return EFFECT_WORDS.get(item.effect, item.effect)
+    if item.name in LOCATION_WORDS:
+        return LOCATION_WORDS[item.name]
+    words = PULL_WORDS.get((item.name, item.effect))
+    if words is None:
+        return item.effect
+    intent = FEATURE_INTENT.get(item.name)
+    return f"{words} {RIGHT if item.effect == intent else WRONG}"
 
 
-BAR_WIDTH = 8
+BAR_WIDTH = 6
 
 
 def bar(fraction: float, width: int = BAR_WIDTH) -> str:
@@ -52,20 +86,19 @@ def bar(fraction: float, width: int = BAR_WIDTH) -> str:
 
 
 def shap_table(summary: Sequence[FeatureSummary]) -> Table:
-    """The chart as a Rich table: label, importance bar, share, effect."""
-    table = Table(box=None, show_header=True, header_style="bold", pad_edge=False, expand=False)
-    table.add_column("feature", no_wrap=True)
+    """The chart as a Rich table: bar and share, then the feature's name over its effect."""
+    table = Table(box=None, show_header=False, pad_edge=False, expand=False, padding=(0, 1, 0, 0))
     table.add_column("importance", no_wrap=True)
-    table.add_column("effect", no_wrap=True)
+    table.add_column("feature")
     total = sum(item.mean_abs for item in summary) or 1.0
     biggest = max((item.mean_abs for item in summary), default=0.0) or 1.0
     for item in sorted(summary, key=lambda s: -s.mean_abs):
         share = item.mean_abs / total
         style = "bold" if item.effect != "negligible" else "dim"
+        name = Text(FEATURE_LABELS.get(item.name, item.name), style="bold")
         table.add_row(
-            FEATURE_LABELS.get(item.name, item.name),
             Text(f"{bar(item.mean_abs / biggest)} {share:4.0%}", style=style),
-            Text(effect_word(item, total), style=style),
+            name + Text("\n") + Text(effect_word(item, total), style=style),
         )
     return table
 
