@@ -228,14 +228,26 @@ def explainer_settings(choice: str | None):  # -> ExplainerSettings (imported la
     return replace(settings, explainer=choice) if choice else settings
 
 
+SESSIONS_HINT = "To see your sessions and their ids, run: wumpus-tui sessions"
+"""Said after a `--session` that cannot be opened (issue 13)."""
+
+
 def run_tui(args: argparse.Namespace) -> int:
     """Start the app; with `--session`, check the file first (never start on a bad one)."""
     explainer = explainer_settings(None)
     if args.session is not None:
-        from engine.session import SessionStore
+        from engine.session import SessionError, SessionStore
 
         store = SessionStore(args.sessions_dir)
-        store.load(store.resolve(args.session))  # raises SessionError naming the file
+        try:
+            store.load(store.resolve(args.session))  # raises SessionError naming the file
+        except SessionError as error:
+            raise SessionError(
+                error.problem,
+                path=error.path,
+                field=error.field,
+                message=f"{error}. {SESSIONS_HINT}",
+            ) from error
     try:
         from wumpus_tui.app import run_app
     except ImportError as error:

@@ -27,7 +27,9 @@ def farewell_text(session: Session | None, screen: Any) -> str | None:
     episode = getattr(screen, "episode", None)
     in_a_game = episode is not None and episode.steps and not getattr(screen, "game_over", True)
     unfinished = " The game you had started was not kept." if in_a_game else ""
-    return (
-        f'Saved "{session.name}": {status.describe()}.{unfinished}\n'
-        "Run wumpus-tui to go on where you stopped."
-    )
+    if status.phase == "finished" and status.interview_done:
+        # Nothing is left to go on with (issue 13): say where to read it again instead.
+        how = "Run wumpus-tui to read its results again; a new session starts with n."
+    else:
+        how = "Run wumpus-tui to go on where you stopped."
+    return f'Saved "{session.name}": {status.describe()}.{unfinished}\n{how}'

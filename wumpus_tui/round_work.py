@@ -42,6 +42,8 @@ WARM_MODULES = ("torch", "scipy.stats", "engine.irl", "engine.attribution", "eng
 
 STOP_TIMEOUT = 2.0
 """Seconds quitting waits for the round's thread to stop before it shuts the thread out."""
+HANGUP_EXIT_CODE = 128 + 1
+"""The exit code after SIGHUP (signal 1) once the session is saved."""
 
 LOG_FOLDER, LOG_NAME = ".logs", "wumpus-tui.log"
 """The error log: `<sessions folder>/.logs/wumpus-tui.log` (folder 0700, file 0600)."""
@@ -137,6 +139,8 @@ class RoundWork:
 
     _round_gate: RoundGate | None = None
     """The running (or last) round thread's gate to the session file."""
+    _cancel_asked: bool = False
+    """The "Cancel the training?" question is open (the round may finish under it)."""
 
     @work(thread=True, exit_on_error=False, group="warm-up")
     def warm_up(self) -> None:
@@ -264,7 +268,23 @@ class RoundWork:
         if self._round_gate is not None:
             self._round_gate.adopted()
         if not self._quitting:
+            asked = self._cancel_asked
+            self._cancel_asked = False  # the question is closed with the training screen
             self.show_phase()
+            if asked:
+                self.show_finished_before_cancel()
+
+    def show_finished_before_cancel(self) -> None:
+        """Say, until it is read, that the round had finished before a cancel could stop it."""
+        from wumpus_tui.screens.notice import NoticeScreen
+
+        self.push_screen(
+            NoticeScreen(
+                "Training had already finished",
+                "The round finished before it could be cancelled, so nothing was cancelled. "
+                "These are its results; everything is saved.",
+            )
+        )
 
     def on_round_cancelled(self, message: RoundCancelled) -> None:
         """Tell the training screen; everything finished so far is saved."""
@@ -366,21 +386,32 @@ class RoundWork:
             with contextlib.suppress(Exception):
                 print(report, file=sys.__stderr__, flush=True)
         self.close_session()
-        code = 0 if error is None else 1
+        # 128 + SIGHUP, as a shell reports a process the hangup ended: scripts and ssh wrappers
+        # must not read a dropped connection as a clean exit (issue 13). 1: not even saved.
+        code = HANGUP_EXIT_CODE if error is None else 1
         self.exit(code, return_code=code)
 
     def action_interrupt(self) -> None:
         """ctrl+c: ask whether to cancel the running work; otherwise do nothing."""
         from wumpus_tui.screens.confirm import ConfirmScreen
 
-        if not self.round_running or isinstance(self.screen, ConfirmScreen):
+        if isinstance(self.screen, ConfirmScreen):
             return
+        if not self.round_running:
+            self.notify(
+                "Nothing is running, so there is nothing to cancel. To leave, press q: "
+                "your work is saved.",
+                title="Ctrl+C",
+            )
+            return
+        self._cancel_asked = True
 
         def answered(cancel: bool | None) -> None:
+            self._cancel_asked = False
             if not cancel:
                 return
             if not self.round_running:  # it finished while the question was open
-                self.notify("Training had already finished: nothing was cancelled.")
+                self.show_finished_before_cancel()
                 return
             self.cancel_round()
             stopping = getattr(self.screen, "show_stopping", None)

@@ -49,10 +49,12 @@ HIGH_CONTRAST = Theme(
 
 @dataclass
 class UISettings:
-    """Preferences of the person at the keyboard (not of a session): the theme for now."""
+    """Preferences of the person at the keyboard (not of a session): theme, watch speed."""
 
     theme: str = DEFAULT_THEME
     """Name of the Textual theme in use."""
+    replay_speed: float = 4.0
+    """Steps a second the agent is watched at (issue 13: it reset every time)."""
 
     @classmethod
     def load(cls, path: Path | None) -> UISettings:
@@ -63,8 +65,15 @@ class UISettings:
             data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             return cls()
-        theme = data.get("theme") if isinstance(data, dict) else None
-        return cls(theme=theme if theme in (DEFAULT_THEME, HIGH_CONTRAST_THEME) else DEFAULT_THEME)
+        if not isinstance(data, dict):
+            return cls()
+        theme = data.get("theme")
+        speed = data.get("replay_speed")
+        ok_speed = isinstance(speed, int | float) and not isinstance(speed, bool)
+        return cls(
+            theme=theme if theme in (DEFAULT_THEME, HIGH_CONTRAST_THEME) else DEFAULT_THEME,
+            replay_speed=float(speed) if ok_speed and 0 < speed <= 100 else cls.replay_speed,
+        )
 
     def save(self, path: Path | None) -> None:
         """Write the settings atomically; failures are ignored (a preference is not precious)."""

@@ -192,6 +192,10 @@ def test_session_on_a_missing_file_fails_without_starting_the_tui(
     assert main(["--session", str(missing)]) == 1
     err = capsys.readouterr().err
     assert str(missing) in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "wumpus-tui sessions" in err  # where to look for the right id (issue 13)
+    assert main(["--sessions-dir", str(tmp_path), "--session", "nonexistent"]) == 1
+    err = capsys.readouterr().err
+    assert "'nonexistent'" in err and "run: wumpus-tui sessions" in err
     bad = tmp_path / "bad.json"
     bad.write_text("not json")
     assert main(["--session", str(bad)]) == 1

@@ -114,7 +114,7 @@ async def test_sighup_during_a_demonstration(folder: Path) -> None:
         given = len(app.session.demonstrations)
         send_sighup()
         await wait_until(pilot, lambda: not app.is_running or app._exit_renderables is not None)
-    assert app.return_code == 0
+    assert app.return_code == 129
     assert len(on_disk(folder).demonstrations) == given >= 2
     await resumes_at_demonstration(folder, given + 1)
 

@@ -47,3 +47,31 @@ async def test_f1_opens_help_where_question_mark_is_a_letter(sessions_dir: Path)
         assert app.screen.query_one("#answer-understood").value == "?"
         await pilot.press("f1")
         assert isinstance(app.screen, HelpScreen)
+
+
+async def test_help_gives_the_rules_the_scoring_and_how_to_read_the_results(
+    sessions_dir: Path,
+) -> None:
+    saved_session(sessions_dir, rounds=1)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter", "question_mark")
+        rules = str(app.screen.query_one("#help-rules").render())
+        for words in ("+50 the goal", "−1 a step", "−10 caught", "−5 a hole", "after 100 steps"):
+            assert words in rules
+        reading = str(app.screen.query_one("#help-reading").render())
+        assert "✓" in reading and "✗" in reading and "Timed out" in reading
+
+
+async def test_the_first_game_screen_gives_the_scoring_and_the_steps_left(
+    sessions_dir: Path,
+) -> None:
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "enter")
+        goal = str(app.screen.query_one("#demo-goal").render())
+        assert "+50 the goal, −1 a step, −10 caught, −5 a hole" in goal
+        assert "A game ends after 100 steps" in goal
+        assert "0 · 100 left" in str(app.screen.query_one("#demo-steps").render())
+        await pilot.press("right")
+        assert "1 · 99 left" in str(app.screen.query_one("#demo-steps").render())

@@ -63,7 +63,7 @@ async def test_sighup_keeps_typed_interview_answers(sessions_dir: Path) -> None:
         await pilot.press(*"yes")
         os.kill(os.getpid(), signal.SIGHUP)
         await wait_until(pilot, lambda: app._exit_renderables is not None or not app.is_running)
-    assert app.return_code == 0
+    assert app.return_code == 129  # 128 + SIGHUP: a dropped connection is not a clean exit
     assert on_disk(sessions_dir).interview.answers == {"understood": "yes"}
 
 

@@ -78,7 +78,7 @@ def test_sighup_saves_and_exits(sessions_dir: Path) -> None:
             break
     process.send_signal(signal.SIGHUP)
     out, _ = process.communicate(timeout=30)
-    assert "EXIT 0" in out
+    assert "EXIT 129" in out  # 128 + SIGHUP (issue 13)
     saved = SessionStore(sessions_dir).load(session.id)
     assert saved.name == "changed before the hangup"
     assert len(saved.demonstrations) == 3

@@ -95,6 +95,25 @@ def keys_of(screen: Screen) -> list[tuple[str, str]]:
     return [(" / ".join(groups[g][0]), groups[g][1]) for g in order]
 
 
+RULES = (
+    "Guide A (you, or the agent) from S to G across the ice. A hole (H) or the monster (M) "
+    "ends the game; the monster walks its path (+) one square a turn. To wait a turn, walk "
+    "into the edge of the map. Score: +50 the goal, −1 a step, −10 caught, −5 a hole. "
+    "A game ends after 100 steps (out of moves)."
+)
+"""The game's rules and scoring (DESIGN §3), in the words of the game screen."""
+
+READING = (
+    "Won, Eaten, Hole, Timed out: the share of the agent's test games that ended each way "
+    "(Timed out: out of moves, the agent never got there). Mean score: its average score "
+    "per game. The chart: what the agent's reward depends on; a longer bar counts more. "
+    "✓ means it pulls the agent the way the game rewards (toward the goal, away from holes "
+    "and the monster), ✗ the wrong way; weak, mixed or unclear: no clear pull. Rounds so "
+    "far: the same figures for every round, and your rating of it."
+)
+"""How to read the results screen's figures and chart."""
+
+
 class HelpScreen(ModalScreen[None]):
     """The list of keys; Escape or ? closes it (nothing is lost)."""
 
@@ -121,12 +140,15 @@ class HelpScreen(ModalScreen[None]):
             yield Static("Keys", classes="dialog-title")
             with VerticalScroll():
                 yield Static(table)
-                wait = " To wait a turn, walk into the edge of the map." if playing else ""
                 yield Static(
                     "Everything is done with the keyboard. Your work is saved after "
-                    f"every demonstration and every training stage.{wait}",
+                    "every game and every training stage.",
                     classes="help-note",
                 )
+                yield Static("The game", classes="help-section")
+                yield Static(RULES, id="help-rules", markup=False)
+                yield Static("Reading the results", classes="help-section")
+                yield Static(READING, id="help-reading", markup=False)
         yield Footer(compact=True)
 
     def action_close(self) -> None:

@@ -105,5 +105,14 @@ class InterviewScreen(Screen[None]):
         if not app.save():  # the error is on screen; stay here with every answer typed
             app.session.interview = before
             return
-        app.notify("Thank you! Your answers are saved.", title="Interview")
         app.show_phase()
+        # A message that stays until read (issue 13): a toast may go by unseen, and the
+        # person could not tell whether the answers were kept.
+        from wumpus_tui.screens.notice import NoticeScreen
+
+        app.push_screen(
+            NoticeScreen(
+                "Saved, thank you",
+                "Your answers are saved with the session. Thank you for teaching the agent.",
+            )
+        )

@@ -58,7 +58,8 @@ class ReplayScreen(Screen[None]):
         self.frames: list[GridState] = []
         self.frame = 0
         self.outcome = ""
-        self.speed_index = 2
+        remembered = app.ui_settings.replay_speed
+        self.speed_index = min(range(len(SPEEDS)), key=lambda i: abs(SPEEDS[i] - remembered))
         self.paused = not getattr(app, "replay_autoplay", True)
         self.timer: Timer | None = None
 
@@ -136,13 +137,18 @@ class ReplayScreen(Screen[None]):
 
     def action_faster(self) -> None:
         """More steps a second."""
-        self.speed_index = min(self.speed_index + 1, len(SPEEDS) - 1)
-        self._restart_timer()
-        self._draw()
+        self._set_speed(min(self.speed_index + 1, len(SPEEDS) - 1))
 
     def action_slower(self) -> None:
         """Fewer steps a second."""
-        self.speed_index = max(self.speed_index - 1, 0)
+        self._set_speed(max(self.speed_index - 1, 0))
+
+    def _set_speed(self, index: int) -> None:
+        """Change the speed and remember it for the next time (a preference of the person)."""
+        self.speed_index = index
+        settings = self.app.ui_settings
+        settings.replay_speed = SPEEDS[index]
+        settings.save(self.app.settings_path)
         self._restart_timer()
         self._draw()
 
