@@ -25,7 +25,7 @@ async def test_several_unreadable_files_are_listed_and_the_rest_still_opens(
         prompts = [str(listing.get_option_at_index(i).prompt) for i in range(listing.option_count)]
         assert len(prompts) == 4, prompts
         bad = [p for p in prompts if "cannot be read" in p]
-        assert sorted(p.split(" — ")[0] for p in bad) == [
+        assert sorted(p.split(" — ")[0].strip(" ›") for p in bad) == [
             "array.json",
             "empty.json",
             "truncated.json",

@@ -12,6 +12,8 @@ from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets.option_list import Option
 
+from wumpus_tui.widgets.marked_list import MarkedOptionList
+
 if TYPE_CHECKING:
     from engine.session import SessionEntry
 
@@ -50,9 +52,10 @@ class HomeScreen(Screen[None]):
             yield Static("Wumpus TUI", classes="title")
             yield Static(INTRO, classes="intro")
             yield Static("Your sessions  (n: start a new one)", classes="section")
-            yield OptionList(id="sessions")
+            # A `›` marks the chosen session without colour (NO_COLOR, plain text; issue 13).
+            yield MarkedOptionList(id="sessions")
             yield Static("Examples  (e; each opens as your own copy)", classes="section")
-            yield OptionList(id="examples")
+            yield MarkedOptionList(id="examples")
         yield Footer(compact=True)
 
     def on_screen_resume(self) -> None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import VerticalScroll
@@ -15,6 +16,7 @@ from textual.screen import Screen
 from textual.widgets import Footer, Input, Static
 
 from engine.session import INTERVIEW_QUESTIONS, Interview
+from wumpus_tui.widgets.field_label import FieldLabel, mark_focused
 
 
 class InterviewScreen(Screen[None]):
@@ -41,7 +43,7 @@ class InterviewScreen(Screen[None]):
                 classes="hint",
             )
             for number, (key, question) in enumerate(INTERVIEW_QUESTIONS, start=1):
-                yield Static(f"{number}. {question}", classes="question")
+                yield FieldLabel(f"{number}. {question}", f"answer-{key}", classes="question")
                 # Not selected on focus: typing after a resume must add to an answer, not
                 # silently replace it.
                 yield Input(
@@ -59,6 +61,10 @@ class InterviewScreen(Screen[None]):
             for key, value in interview.answers.items():
                 self.query_one(f"#answer-{key}", Input).value = value
         self.query(Input).first().focus()
+
+    def on_descendant_focus(self, event: events.DescendantFocus) -> None:
+        """Put the `›` before the question whose answer has the focus."""
+        mark_focused(self, self.focused)
 
     def answers(self) -> dict[str, str]:
         """The non-empty answers typed so far, by question key."""

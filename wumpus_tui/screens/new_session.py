@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Vertical
@@ -12,6 +13,7 @@ from textual.widgets import Footer, Input, RadioSet, Static
 
 from engine.session import WorldSettings
 from wumpus_tui.widgets.choice_button import ChoiceButton
+from wumpus_tui.widgets.field_label import FieldLabel, mark_focused
 
 WORLDS = (
     ("Deterministic: every move goes where you press", 0.0),
@@ -39,13 +41,15 @@ class NewSessionScreen(Screen[None]):
         chosen = getattr(self.app.explainer_settings, "explainer", "offline")
         with Vertical(id="new-session"):
             yield Static("New session", classes="title")
-            yield Static("Name (optional)", classes="section")
+            yield FieldLabel("Name (optional)", "name", classes="section")
             yield Input(value="", placeholder=DEFAULT_NAME, id="name")
-            yield Static("World  (Tab to move here, arrows and Space to choose)", classes="section")
+            yield FieldLabel(
+                "World  (Tab to move here, arrows and Space to choose)", "world", classes="section"
+            )
             with RadioSet(id="world"):
                 for index, (label, _) in enumerate(WORLDS):
                     yield ChoiceButton(label, value=index == 0)
-            yield Static("Explainer", classes="section")
+            yield FieldLabel("Explainer", "explainer", classes="section")
             with RadioSet(id="explainer"):
                 for label, name in EXPLAINERS:
                     yield ChoiceButton(label, value=name == chosen)
@@ -53,6 +57,10 @@ class NewSessionScreen(Screen[None]):
                 "Press Enter to start your first demonstration (F1: the keys).", classes="hint"
             )
         yield Footer(compact=True)
+
+    def on_descendant_focus(self, event: events.DescendantFocus) -> None:
+        """Put the `›` on the label of the field that now has the focus."""
+        mark_focused(self, self.focused)
 
     def action_accept(self) -> None:
         """Create the session with what is chosen and go to demonstration 1."""
