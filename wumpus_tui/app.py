@@ -61,6 +61,8 @@ class WumpusApp(RoundWork, App[int]):
         # which would then show `?` on screens where it types).
         Binding("f1", "help", "Help", show=False),
         Binding("f2,ctrl+t", "toggle_contrast", "Contrast"),
+        # The same keys off the footer below 80 columns, where the footer has no room for it.
+        Binding("f2,ctrl+t", "contrast_off_footer", "Contrast", show=False),
     ]
 
     def __init__(
@@ -84,6 +86,7 @@ class WumpusApp(RoundWork, App[int]):
         self.current: OpenSession | None = None
         self.latest_progress: tuple[ProgressInfo, tuple[float, ...]] | None = None
         self._quitting = False
+        self._size_class = "normal"
         self._asking_to_quit = False
         self.farewell: str | None = None
         """Printed by `run_app` after a quit that saved: where the session stands."""
@@ -149,8 +152,18 @@ class WumpusApp(RoundWork, App[int]):
         self.check_size(event.size.width, event.size.height)
 
     def check_size(self, width: int, height: int) -> None:
-        """Cover everything with a clear message while the terminal is below the minimum."""
+        """Cover everything with a clear message while the terminal is below the minimum;
+        mark the App `-small` (below 80x24) or `-large` (from 110x36) for the stylesheet."""
         from wumpus_tui.screens.too_small import TooSmallScreen
+
+        size = size_class(width, height)
+        if self._size_class != size:
+            self._size_class = size
+            self.set_class(size == "small", "-small")
+            self.set_class(size == "large", "-large")
+            self.refresh_bindings()
+            for grid in self.query("WorldGrid"):
+                grid.refresh(layout=True)
 
         small = width < MIN_WIDTH or height < MIN_HEIGHT
         on_top = isinstance(self.screen, TooSmallScreen)
@@ -302,6 +315,23 @@ class WumpusApp(RoundWork, App[int]):
 
     # -- actions -----------------------------------------------------------------------------
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Below 80 columns the Contrast key leaves the footer (it still works)."""
+        if action == "toggle_contrast":
+            return self._size_class != "small"
+        if action == "contrast_off_footer":
+            return self._size_class == "small"
+        return True
+
+    def action_contrast_off_footer(self) -> None:
+        """F2 where the footer has no room for it: the same switch."""
+        self.action_toggle_contrast()
+
+    @property
+    def size_class(self) -> str:
+        """'small' (below 80x24), 'normal' or 'large' (from 110x36): layouts follow it."""
+        return self._size_class
+
     def action_help(self) -> None:
         """List every key of the current screen and the global ones."""
         from wumpus_tui.screens.help import HelpScreen
@@ -350,6 +380,15 @@ class AppOptions:
     """Import the training stack in a thread after the first frame."""
     store: SessionStore | None = None
     """The sessions store (None: one on the sessions folder; tests inject failing storage)."""
+
+
+def size_class(width: int, height: int) -> str:
+    """'small' below 80x24, 'large' from 110x36 (room for a bigger grid), else 'normal'."""
+    if width < 80 or height < 24:
+        return "small"
+    if width >= 110 and height >= 36:
+        return "large"
+    return "normal"
 
 
 def make_app(

@@ -20,6 +20,7 @@ from textual import events
 from engine.session import SessionStore, session_status
 from tests.tui.conftest import build_app, play_one, saved_session, wait_until
 from tests.tui.fakes import fake_round_runner
+from wumpus_tui.screens.confirm import ConfirmScreen
 from wumpus_tui.screens.demonstration import DemonstrationScreen
 from wumpus_tui.screens.too_small import TooSmallScreen
 from wumpus_tui.screens.training import TrainingScreen
@@ -85,17 +86,23 @@ async def test_a_burst_of_keys_and_a_paste(folder: Path, cases: Cases) -> None:
         for _ in range(cases(2, 30)):
             app.screen.post_message(events.Paste("hjkl" * 50 + "q\x03\x1b[A" * 10))
             await pilot.press(*rng.choices(keys, k=30))
+            if isinstance(app.screen, ConfirmScreen):  # Esc asks before leaving (issue 13)
+                await pilot.press("n")
             if not isinstance(app.screen, DemonstrationScreen):  # all 15 given: trained
                 assert len(app.session.demonstrations) == 15, app.screen
                 break
         given = len(app.session.demonstrations)
         assert app.is_running
         await pilot.press("q")
+        if app.is_running and isinstance(app.screen, ConfirmScreen):
+            await pilot.press("y")  # q during a game asks first (issue 13)
     session = on_disk(folder)
     assert len(session.demonstrations) == given
     assert [d.id for d in session.demonstrations] == [f"d{i:03d}" for i in range(given)]
     if given < 15:
-        await resumes_at_demonstration(folder, given + 1)
+        # x (now "leave out", issue 11) may have left a finished game out: it does not count.
+        counted = session_status(session).demonstrations_given
+        await resumes_at_demonstration(folder, counted + 1)
 
 
 def send_sighup() -> None:

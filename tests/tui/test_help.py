@@ -32,7 +32,8 @@ async def test_results_help_has_no_sideways_or_copy_keys(sessions_dir: Path) -> 
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
         rows = dict((description, keys) for keys, description in keys_of(app.screen))
-        assert rows["Watch agent"] == "w" and rows["Next panel"] == "Tab"
+        assert rows["Watch the agent play"] == "w"
+        assert rows["Switch between the explanation and the chart and rounds"] == "Tab / Shift+Tab"
         assert rows["Page Down"] == "PgDn"
         for noise in ("Scroll Left", "Scroll Right", "Page Left", "Copy selected text"):
             assert noise not in rows

@@ -14,6 +14,7 @@ from wumpus_tui.screens.demonstration import DemonstrationScreen
 from wumpus_tui.screens.help import HelpScreen
 from wumpus_tui.screens.home import HomeScreen
 from wumpus_tui.screens.interview import InterviewScreen
+from wumpus_tui.screens.notice import NoticeScreen
 from wumpus_tui.screens.rating import RatingScreen
 from wumpus_tui.screens.replay import ReplayScreen
 from wumpus_tui.screens.results import ResultsScreen
@@ -50,6 +51,8 @@ async def test_whole_loop_by_keys(sessions_dir: Path) -> None:
         await pilot.press("f", "6")  # finish, rated 6
         assert isinstance(app.screen, InterviewScreen)
         await pilot.press(*"yes", "enter", *"mostly", "ctrl+s")
+        assert isinstance(app.screen, NoticeScreen)  # "Saved, thank you" stays until read
+        await pilot.press("enter")
         assert isinstance(app.screen, ResultsScreen) and app.screen.finished
     session = only_session(sessions_dir)
     assert len(session.demonstrations) == 20

@@ -195,6 +195,7 @@ class DemonstrationScreen(Screen[None]):
         self.query_one("#demo-heading", Static).update(heading)
         self.query_one("#demo-last", Static).update(f"Last game: {self.last_outcome}")
         self.query_one("#demo-needs-win").display = status.needs_a_win
+        self.set_class(bool(self.app.session.demonstrations), "-played")
 
     def on_world_grid_moved(self, message: WorldGrid.Moved) -> None:
         """One step; when the episode ends, save it and start the next (or train)."""

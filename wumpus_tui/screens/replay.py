@@ -31,7 +31,9 @@ class ReplayScreen(Screen[None]):
     """Watch the agent; Escape goes back to the results (nothing is lost)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("space,p", "pause", "Play/Pause"),
+        # One word, the one the key does now: the footer must fit 60 columns.
+        Binding("space,p", "pause", "Pause", tooltip="Pause or play"),
+        Binding("space,p", "play", "Play", tooltip="Pause or play"),
         # One footer entry for both speed keys, so the footer fits 80 columns.
         Binding(
             "plus,equals_sign,right_square_bracket",
@@ -41,7 +43,7 @@ class ReplayScreen(Screen[None]):
             tooltip="Faster",
         ),
         Binding("minus,left_square_bracket", "slower", "Slower", show=False),
-        Binding("n", "next_episode", "Next game"),
+        Binding("n", "next_episode", "Next", tooltip="Next game"),
         Binding("escape,b", "back", "Back", key_display="esc"),
     ]
 
@@ -125,9 +127,22 @@ class ReplayScreen(Screen[None]):
             self.timer.stop()
         self.timer = self.set_interval(1 / SPEEDS[self.speed_index], self._tick, pause=self.paused)
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Space says "Pause" while playing and "Play" while paused."""
+        if action == "pause":
+            return not self.paused
+        if action == "play":
+            return self.paused
+        return True
+
+    def action_play(self) -> None:
+        """Go on after a pause."""
+        self.action_pause()
+
     def action_pause(self) -> None:
         """Pause or go on."""
         self.paused = not self.paused
+        self.refresh_bindings()
         if self.timer is not None:
             if self.paused:
                 self.timer.pause()

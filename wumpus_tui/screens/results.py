@@ -29,6 +29,13 @@ CHECK_TITLES = {
 }
 
 
+PANEL_HINTS = {
+    False: "Tab: the chart, the rounds and the games learned from",
+    True: "Tab: back to the explanation",
+}
+"""Below 80x24 one column shows at a time; this line says how to reach the other."""
+
+
 def metrics_line(record: RoundRecord) -> str:
     """The round's evaluation in one line."""
     ev = record.evaluation
@@ -56,11 +63,21 @@ class ResultsScreen(Screen[None]):
     """Results of one round; keys w watch, c correct, f finish (b home once finished)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("w", "watch", "Watch agent"),
-        Binding("c", "correct", "Correct it"),
+        # Short words: the footer must fit 60 columns (issue 13); help says more.
+        Binding("w", "watch", "Watch", tooltip="Watch the agent play"),
+        Binding("c", "correct", "Correct", tooltip="Correct it: rate it, then 5 more games"),
         Binding("f", "finish", "Finish"),
         Binding("b", "home", "Home"),
         Binding("g", "games", "Games"),
+        # Tab between the explanation and the side panel; below 80x24 only one shows at a
+        # time, and Tab switches which.
+        Binding(
+            "tab,shift+tab",
+            "switch_panel",
+            "Chart & rounds",
+            show=False,
+            tooltip="Switch between the explanation and the chart and rounds",
+        ),
     ]
 
     def __init__(self, round_index: int, *, finished: bool = False) -> None:
@@ -81,6 +98,7 @@ class ResultsScreen(Screen[None]):
         wins = f": the agent won {ev.win_rate:.0%} of its games" if ev else ""
         yield Static(f"Round {self.round_index} results{wins}", classes="heading")
         yield Static(metrics_line(record), id="metrics")
+        yield Static(PANEL_HINTS[False], id="panel-hint")
         with Horizontal(id="results-body"):
             with VerticalScroll(id="explanation-box"):
                 if condition == "explained" and record.explanation is not None:
@@ -162,6 +180,13 @@ class ResultsScreen(Screen[None]):
     def action_finish(self) -> None:
         """Rate the agent, then the closing interview."""
         self._rate_then("finish")
+
+    def action_switch_panel(self) -> None:
+        """The other column: explanation, or the checks, chart and rounds beside it."""
+        to_side = self.focused is None or self.focused.id != "results-side"
+        self.set_class(to_side, "-side")
+        self.query_one("#panel-hint", Static).update(PANEL_HINTS[to_side])
+        self.query_one("#results-side" if to_side else "#explanation-box").focus()
 
     def action_games(self) -> None:
         """The list of the session's games (leave games out of later rounds)."""

@@ -24,6 +24,15 @@ MOVE_KEYS = {0: "left,a,h", 1: "down,s,j", 2: "right,d,l", 3: "up,w,k"}
 """Arrows, WASD and hjkl for each action (0 left, 1 down, 2 right, 3 up)."""
 
 
+CELL_SIZES: dict[str, tuple[tuple[int, int], ...]] = {
+    "small": ((5, 2), (3, 1), (2, 1)),
+    "normal": ((7, 3), (3, 1), (2, 1)),
+    "large": ((11, 5), (5, 2), (3, 2)),
+}
+"""(width, height) of a cell by terminal size and map (4x4, 8x8, 16x16): a 16x16 map in
+large cells is 32 rows, inside a 40-row terminal with the heading and footer."""
+
+
 def cell_kind(state: GridState, cell: int) -> tuple[str, str]:
     """The component class and the letter of one cell."""
     world_map = state.world_map
@@ -97,12 +106,11 @@ class WorldGrid(Widget, can_focus=True):
             self.refresh(layout=True)
 
     def cell_size(self) -> tuple[int, int]:
-        """(width, height) of one cell in characters: big on the 4x4 map, small on big maps."""
-        if self.state is None or self.state.world_map.nrow <= 4:
-            return 7, 3
-        if self.state.world_map.nrow <= 8:
-            return 3, 1
-        return 2, 1
+        """(width, height) of one cell in characters: big on the 4x4 map, small on big maps;
+        smaller below 80x24, larger from 110x36 (a larger grid is easier to read)."""
+        rows = self.state.world_map.nrow if self.state is not None else 4
+        size = getattr(self.app, "size_class", "normal")
+        return CELL_SIZES[size][0 if rows <= 4 else 1 if rows <= 8 else 2]
 
     def get_content_width(self, container: Size, viewport: Size) -> int:
         """The grid's width: columns times cell width."""
