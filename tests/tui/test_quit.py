@@ -123,8 +123,9 @@ async def test_sighup_with_a_failed_save_reports_it_and_exits(sessions_dir: Path
     assert "could not be saved at hangup" in log
 
 
-def slow_saver(seconds: float, record: dict[str, Any]) -> Callable[..., Any]:
-    """A round pipeline whose one stage takes `seconds` without checking `should_stop`.
+def slow_saver(seconds: float | threading.Event, record: dict[str, Any]) -> Callable[..., Any]:
+    """A round pipeline whose one stage takes `seconds` (or lasts until the event is set)
+    without checking `should_stop`.
 
     It then saves the filled round and notes in `record` whether the session's lock was
     still held by the app at that moment, and whether the save was let through.
@@ -137,7 +138,10 @@ def slow_saver(seconds: float, record: dict[str, Any]) -> Callable[..., Any]:
         # The stage's time counts from the moment the test lets it go (just before q), so
         # a slow machine cannot finish the round before the test has pressed anything.
         record["go"].wait(30)
-        time.sleep(seconds)
+        if isinstance(seconds, threading.Event):
+            seconds.wait(30)
+        else:
+            time.sleep(seconds)
         fill_round(copy, session_status(copy).round)
         path = record["folder"] / f"{copy.id}.json"
         try:
@@ -182,14 +186,17 @@ async def test_quit_waits_for_a_round_that_stops_soon(sessions_dir: Path) -> Non
 async def test_a_round_still_saving_after_quit_is_shut_out(sessions_dir: Path) -> None:
     saved_session(sessions_dir, demonstrations=15)
     record = saver_record(sessions_dir)
-    app = build_app(sessions_dir, round_runner=slow_saver(3.0, record))
+    stage_done = threading.Event()  # the stage lasts until the test ends it: no clock
+    app = build_app(sessions_dir, round_runner=slow_saver(stage_done, record))
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
         await wait_until(pilot, record["started"].is_set)
-        started = time.monotonic()
         record["go"].set()
         await pilot.press("q")
-        assert time.monotonic() - started < 2.8  # it waited ~2 s, not for the whole stage
-    assert record["finished"].wait(5)
+        await wait_until(pilot, lambda: not app.is_running or app._exit_renderables is not None)
+        # Quitting ended while the stage was still running: it did not wait for the stage.
+        assert not record["finished"].is_set()
+    stage_done.set()
+    assert record["finished"].wait(30)
     assert not record["locked"]  # the lock was released before the thread tried to save...
     assert on_disk(sessions_dir).rounds == []  # ...so its save was dropped

@@ -17,7 +17,10 @@ from engine.session.storage import temporary_path
 
 # Saves a big session over and over, alternating between two sizes so a mixed or cut-off file
 # could not pass for a good one; prints "ready" once the first save of this run is done. Its
-# disk is slow (small chunks with pauses), so many kills land in the middle of writing a file.
+# disk is slow (small chunks with pauses). With a gate (argv[4] = a generation number), the
+# save of that generation prints "mid-write" after its first chunk and waits for ever: the
+# test kills it there, an event rather than a guess at the time (issue 13: a timed kill landed
+# between writes about 1 run in 9).
 SAVER = """
 import os
 import sys
@@ -26,6 +29,9 @@ from pathlib import Path
 
 from engine.session import SessionStore, Storage
 
+GATE = int(sys.argv[4])
+generation = 0
+
 
 class SlowDisk(Storage):
     def write_new(self, path, data):
@@ -33,6 +39,9 @@ class SlowDisk(Storage):
         try:
             for start in range(0, len(data), 16384):
                 os.write(fd, data[start : start + 16384])
+                if generation == GATE:
+                    print("mid-write", flush=True)
+                    sys.stdin.readline()  # blocks until killed
                 time.sleep(0.004)
             os.fsync(fd)
         finally:
@@ -42,7 +51,6 @@ class SlowDisk(Storage):
 store = SessionStore(sys.argv[1], storage=SlowDisk())
 handle = store.open(sys.argv[2])
 demos = SessionStore(sys.argv[1]).load(Path(sys.argv[3])).demonstrations
-generation = 0
 while True:
     generation += 1
     kept = demos if generation % 2 else demos[: len(demos) // 2]
@@ -65,9 +73,13 @@ def test_sigkill_during_saves_never_leaves_a_broken_file(tmp_path: Path) -> None
     rng = random.Random(20250101)
     names_seen: set[str] = set()
     mid_write = 0  # runs killed while the temporary file was being written
-    for _ in range(RUNS):
+    for run in range(RUNS):
+        # Runs 0..3 are killed mid-write at generation 2..5 (the last good file is then
+        # generation 1..4); the last run at a random moment (between writes, at a rename).
+        gate = run + 2 if run < RUNS - 1 else 0
         child = subprocess.Popen(
-            [sys.executable, "-c", SAVER, str(folder), session.id, str(template)],
+            [sys.executable, "-c", SAVER, str(folder), session.id, str(template), str(gate)],
+            stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
@@ -75,10 +87,14 @@ def test_sigkill_during_saves_never_leaves_a_broken_file(tmp_path: Path) -> None
         try:
             line = child.stdout.readline()
             assert line.strip() == "ready", child.stderr.read()
-            time.sleep(rng.uniform(0.0, 0.5))
+            if gate:
+                assert child.stdout.readline().strip() == "mid-write", child.stderr.read()
+            else:
+                time.sleep(rng.uniform(0.0, 0.5))
         finally:
             os.kill(child.pid, signal.SIGKILL)
             child.wait(timeout=10)
+            child.stdin.close()
             child.stdout.close()
             child.stderr.close()
         assert child.returncode == -signal.SIGKILL
@@ -93,9 +109,12 @@ def test_sigkill_during_saves_never_leaves_a_broken_file(tmp_path: Path) -> None
         assert expected in (60, 30)
         assert loaded.demonstrations == session.demonstrations[:expected]
         names_seen.add(loaded.name)
+        if gate:
+            assert loaded.name.startswith(f"gen {gate - 1} ")  # the previous save, whole
+            assert temporary_path(path).exists()  # killed in the middle of writing it
         mid_write += temporary_path(path).exists()
         assert sorted(p.name for p in folder.glob("*.json")) == [path.name]
-    assert len(names_seen) >= 2  # the saves really happened, run after run
-    assert mid_write >= 1  # the slow disk makes most kills land mid-write
+    assert len(names_seen) >= RUNS - 1  # the saves really happened, run after run
+    assert mid_write >= RUNS - 1  # every gated kill landed mid-write
     with store.open(session.id):  # opening clears a killed save's leftover
         assert not temporary_path(path).exists()
