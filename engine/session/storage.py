@@ -54,9 +54,17 @@ class Storage:
             while view:
                 written = os.write(fd, view)
                 view = view[written:]
-            os.fsync(fd)
+            self.fsync_file(fd, path)
         finally:
             os.close(fd)
+
+    def fsync_file(self, fd: int, path: Path) -> None:
+        """Flush the open file `fd` (at `path`) to disk before it is renamed into place.
+
+        A method of the seam, so tests observe it: a save that skipped it would survive every
+        test that only reads the file back (issue 13).
+        """
+        os.fsync(fd)
 
     def chmod(self, path: Path, mode: int) -> None:
         """Set the permission bits of `path`."""

@@ -114,3 +114,30 @@ async def test_the_bar_shows_the_whole_round_not_each_stage(sessions_dir: Path) 
         screen.show_progress(ProgressInfo("train", 0.5, "Learning"), [])  # no overall known
         assert screen.query_one(ProgressBar).progress == pytest.approx(0.5)
     gate.set()
+
+
+QUOTED_SECRET = 'sk-Mixed"Case\\Key-123456789'
+"""A key with a quote and a backslash: its JSON-escaped form differs from the plain text, so
+only the plain-text redaction (`redact_plain`) can take it out of a log."""
+
+
+async def test_the_log_is_redacted_in_any_letter_case(
+    sessions_dir: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("GEMINI_API_KEY", QUOTED_SECRET)
+
+    def echoing_runner(session: Any, **_: Any) -> Any:
+        raise RuntimeError(
+            f"refused {QUOTED_SECRET.lower()} / {QUOTED_SECRET.upper()} / "
+            f"{QUOTED_SECRET.swapcase()} / {QUOTED_SECRET}"
+        )
+
+    ready_to_train(sessions_dir, "offline")
+    app = build_app(sessions_dir, round_runner=echoing_runner)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        await wait_until(pilot, lambda: isinstance(app.screen, ErrorScreen))
+    content = (sessions_dir / ".logs" / "wumpus-tui.log").read_text()
+    assert "refused" in content
+    assert QUOTED_SECRET.lower() not in content.lower()
+    assert content.count("[redacted]") >= 4

@@ -143,3 +143,12 @@ def test_a_symlink_planted_as_the_temporary_file_is_not_written_through(
         store.save(session)
     assert victim.read_text() == "keep me"
     assert path.read_bytes() == before
+
+
+@pytest.mark.parametrize("case", [str.lower, str.upper, str.swapcase, str.title])
+def test_plain_redaction_in_any_letter_case(case: object) -> None:
+    from engine.session.redaction import REDACTED, redact_plain
+
+    secret = 'sk-Mixed"Case\\Key-123456789'
+    text = f"error: key {case(secret)} refused"
+    assert redact_plain(text, {"OPENAI_API_KEY": secret}) == f"error: key {REDACTED} refused"
