@@ -28,29 +28,66 @@ FEATURES = (
 )
 
 
-def make_demo(index: int, round: int = 0, steps: int = 6, outcome: str = "goal") -> Demonstration:
-    """A demonstration walking down column 0 and back (cells stay inside the 4x4 map).
+MONSTER_CYCLE = (2, 6, 10, 9, 8, 9, 10, 6)
+"""The monster walking its track on the 4x4 map (cells 2, 6, 10, 9, 8) and back, one
+adjacent cell a step, as `engine.world` moves it."""
+PATH_TO_GOAL = ((1, 4), (1, 8), (2, 9), (1, 13), (2, 14), (2, 15))
+"""(action, cell reached) of the 6-step way from S (0) to G (15) between the holes."""
 
-    Only its cells are checked on load; `outcome` is what the status and the loop read."""
-    path = [0, 4, 8, 4] * (steps // 4 + 1)
+
+def _caught(agent: list[int], monster: list[int]) -> bool:
+    """The monster meets the agent (same cell, or the two swap cells in one step)."""
+    if any(a == m for a, m in zip(agent, monster, strict=True)):
+        return True
+    return any(
+        agent[t] == monster[t + 1] and agent[t + 1] == monster[t] for t in range(len(agent) - 1)
+    )
+
+
+def make_demo(index: int, round: int = 0, steps: int = 6, outcome: str = "goal") -> Demonstration:
+    """A game that could have been played on the 4x4 map (issue 13: the old one put the
+    monster off its track): the person waits at S (walks into the top edge; every fifth wait
+    the ice turns a press left into up, still into the edge) for `steps - 6` steps, then takes
+    the 6-step way to G while the monster walks its track without meeting them.
+
+    `outcome` is what the status and the loop read ('goal' is what the moves reach; other
+    outcomes end the same moves short of G: 'timeout' for a game that used all its steps)."""
+    from engine.model import TabularModel
+    from engine.world import WorldConfig
+
+    if steps < len(PATH_TO_GOAL):
+        raise ValueError(f"a game to the goal takes at least {len(PATH_TO_GOAL)} steps")
+    waits = steps - len(PATH_TO_GOAL)
+    actions = [(0, 3) if t % 5 == 4 else (3, 3) for t in range(waits)]
+    actions += [(a, a) for a, _ in PATH_TO_GOAL]
+    agent = [0] * (waits + 1) + [cell for _, cell in PATH_TO_GOAL]
+    phase = next(
+        k
+        for k in range(len(MONSTER_CYCLE))
+        if not _caught(
+            agent, [MONSTER_CYCLE[(k + t) % len(MONSTER_CYCLE)] for t in range(steps + 1)]
+        )
+    )
+    monster = [MONSTER_CYCLE[(phase + t) % len(MONSTER_CYCLE)] for t in range(steps + 1)]
+    model = TabularModel.from_config(WorldConfig())
     made = [
         Step(
-            agent=path[t],
-            monster=2 + (t % 3),
-            intended_action=1,
-            executed_action=1 if t % 5 else 2,
-            reward=-1.0,
+            agent=agent[t],
+            monster=monster[t],
+            intended_action=intended,
+            executed_action=executed,
+            reward=float(model.entry_reward[model.state_index(agent[t + 1], monster[t + 1])]),
         )
-        for t in range(steps)
+        for t, (intended, executed) in enumerate(actions)
     ]
     return Demonstration(
         id=f"d{index:03d}",
         round=round,
         steps=made,
-        final_agent=path[steps],
-        final_monster=2,
+        final_agent=agent[-1],
+        final_monster=monster[-1],
         outcome=outcome,
-        **{"return": -float(steps)},
+        **{"return": float(sum(step.reward for step in made))},
         source="naive",
         created_at="2025-01-01T00:00:00+00:00",
     )

@@ -173,3 +173,23 @@ def test_union_alternatives_are_merged_into_one_plain_problem() -> None:
         error.problem
         == "input should be 'random' or input should be a valid integer (found 'left')"
     )
+
+
+def test_the_builders_games_could_have_been_played() -> None:
+    """conftest's games follow the world's rules (issue 13): the monster on its track moving
+    one adjacent cell a step, the agent moving as its executed action says, nobody caught."""
+    from conftest import make_demo, make_session
+
+    from engine.world import WorldConfig
+    from engine.world.dynamics import monster_moves, move_table
+
+    world_map = WorldConfig().world_map
+    moves = move_table(world_map)
+    for demo in [make_demo(0), make_demo(1, steps=100), *make_session(15).demonstrations]:
+        states = list(demo.states())
+        for step, (agent, monster) in zip(demo.steps, states[1:], strict=False):
+            assert step.monster in world_map.track
+            assert monster in monster_moves(world_map, step.monster)
+            assert agent == moves[step.agent, step.executed_action]
+            assert agent != monster
+        assert demo.final_agent == world_map.goal

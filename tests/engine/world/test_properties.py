@@ -47,7 +47,9 @@ def test_env_steps_are_possible_under_the_model(config: WorldConfig, seed: int) 
         action = int(rng.integers(4))
         obs, reward, terminated, truncated, _ = env.step(action)
         nxt = model.state_index(int(obs[0]), int(obs[1]))
-        assert model.P[s, action, nxt] > 0 if model.n_states < 300 else True
+        # The sparse rows (row s*A + a), on every map: the dense P of 8x8 is large, but the
+        # check must not be skipped there (issue 13).
+        assert model.transitions[s * 4 + action, nxt] > 0
         assert obs[1] in track
         assert reward == model.entry_reward[nxt]
         assert terminated == bool(model.terminal[nxt])
