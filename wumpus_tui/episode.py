@@ -20,7 +20,7 @@ OUTCOME_WORDS = {
     "goal": "reached the goal",
     "hole": "fell into a hole",
     "eaten": "was eaten by the monster",
-    "timeout": "ran out of steps",
+    "timeout": "ran out of moves",
 }
 """How an outcome of the agent is said to the user."""
 

@@ -92,8 +92,8 @@ def toggle_note(session: Session, row: GameRow) -> str:
         already = f"round{'s' if len(row.used_by) != 1 else ''} {rounds}"
         if row.excluded:
             return (
-                f"{label} is left out: {already} already learned from it and stay as they "
-                "are, but it will never be drawn into a later round."
+                f"{label} is left out: it will never be drawn into a later round ({already} "
+                "already learned from it, and that stays as it was)."
             )
         return f"{label} is back in: later rounds may draw it again ({already} already used it)."
     if row.excluded:

@@ -42,10 +42,12 @@ def saved_session(
     rounds: int = 0,
     slip: float = 0.0,
     reviewed: bool = False,
+    contradiction: bool = False,
 ) -> Session:
     """Write a session with `demonstrations` for round 0 and `rounds` finished rounds.
 
-    Each finished round but the last is rated and followed by its 5 corrective ones.
+    Each finished round but the last is rated and followed by its 5 corrective ones. With
+    `contradiction` the last round's explanation is an LLM reply the real checks contradict.
     """
     store = SessionStore(folder)
     session = store.new_session(name, world=WorldSettings(slip=slip))
@@ -54,7 +56,9 @@ def saved_session(
     for index in range(rounds):
         if index > 0:
             add_demonstrations(session, 5, index, seed=index)
-        fill_round(session, index, win=[0.52, 0.74, 0.9][index % 3])
+        last = index == rounds - 1
+        win = [0.52, 0.74, 0.9][index % 3]
+        fill_round(session, index, win=win, contradiction=contradiction and last)
         if index < rounds - 1:
             record = session.rounds[index]
             record.rating = 4 + index

@@ -12,6 +12,7 @@ import os
 import random
 import threading
 import time
+from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
@@ -19,7 +20,11 @@ from engine.attribution.types import FeatureSummary
 from engine.demonstrations import Demonstration
 from engine.errors import Cancelled
 from engine.evaluation_result import EvaluationResult
-from engine.explanation.types import Check, Explanation, Recommendation
+from engine.explanation.checks import check_explanation
+from engine.explanation.context import ExplanationContext
+from engine.explanation.offline import offline_explanation
+from engine.explanation.types import Explanation, Recommendation
+from engine.loop.weights import demonstration_weights
 from engine.planning import optimal_policy
 from engine.session import RoundRecord, Session, Storage, session_status
 from engine.simulation import simulate_demonstrations
@@ -61,42 +66,51 @@ SUMMARY = (
     ),
 )
 
-MARKDOWN = """## What each feature means
-- **Distance to the goal**: how far the agent is from G.
-- **Distance to the monster**: how far the agent is from M.
+LLM_MARKDOWN = """## What the agent learned
+The agent is drawn toward the goal, which is right. It also keeps away from the monster,
+which is right too.
 
-## What the values say about the model
-The agent is drawn toward the goal, which is right. It is also drawn toward the monster,
-which is wrong: it will walk into M.
-
-## What to change in your demonstrations
-Keep farther from the monster: wait a step, or go around it, when it is near.
+## What to change in your games
+Keep showing it the way around the monster.
 """
+"""A reply of an LLM explainer that misreads the chart (the Shapley values say the agent is
+drawn toward the monster): the one way a round shows a contradiction, since the offline
+explainer reads its words from the same numbers as the checks."""
 
 
-def explanation(with_warning: bool = True) -> Explanation:
-    """An offline-style explanation; with a `contradiction` check when asked."""
-    checks = (
-        Check(
-            kind="contradiction",
-            feature="distance_to_monster",
-            message="The text says the reward rises with the distance to the monster, "
-            "but the Shapley values say it falls.",
-        ),
+def explanation(
+    session: Session, index: int, win: float, *, contradiction: bool = False
+) -> Explanation:
+    """The round's explanation as the pipeline makes it, with the real checks
+    (`engine.explanation.checks`): the offline explainer's, or with `contradiction` an LLM
+    reply that contradicts the Shapley values."""
+    training = session.demonstrations_of_round(index)
+    context = ExplanationContext(
+        world=session.world,
+        summary=SUMMARY,
+        evaluation=evaluation(win),
+        round_number=index,
+        previous=tuple(r.evaluation for r in session.rounds[:index] if r.evaluation),
+        training_outcomes=Counter(d.outcome for d in training if not d.excluded),
+        excluded_games=tuple(session.game_label(d.id) for d in training if d.excluded),
     )
-    return Explanation(
-        backend="offline",
-        model="offline-rules-1",
-        markdown=MARKDOWN,
+    if not contradiction:
+        return offline_explanation(context)
+    claimed = Explanation(
+        backend="gemini",
+        model="gemini-2.5-flash",
+        markdown=LLM_MARKDOWN,
         effects={"distance_to_goal": "falls", "distance_to_monster": "rises"},
-        assessments={"distance_to_goal": "right", "distance_to_monster": "wrong"},
+        assessments={"distance_to_goal": "right", "distance_to_monster": "right"},
         recommendations=(
             Recommendation(
-                feature="distance_to_monster", change="farther", advice="Keep away from M."
+                feature="distance_to_monster",
+                change="farther",
+                advice="Keep showing it the way around the monster.",
             ),
         ),
-        checks=checks if with_warning else (),
     )
+    return claimed.model_copy(update={"checks": check_explanation(claimed, SUMMARY)})
 
 
 def evaluation(win: float) -> EvaluationResult:
@@ -113,7 +127,9 @@ def evaluation(win: float) -> EvaluationResult:
     )
 
 
-def fill_round(session: Session, index: int, win: float = 0.52, warning: bool = True) -> None:
+def fill_round(
+    session: Session, index: int, win: float = 0.52, contradiction: bool = False
+) -> None:
     """Append (or complete) round `index` as the pipeline would, without training."""
     config = session.world.to_config()
     demos = session.demonstrations_of_round(index)
@@ -125,6 +141,9 @@ def fill_round(session: Session, index: int, win: float = 0.52, warning: bool = 
     record = RoundRecord(
         index=index,
         training_set=ids + sampled,
+        training_weights=demonstration_weights(
+            [session.demonstration(i) for i in ids + sampled], round_index=index
+        ),
         sampled_ids=sampled,
         sample_seed=index if index else None,
         seed=index,
@@ -133,7 +152,7 @@ def fill_round(session: Session, index: int, win: float = 0.52, warning: bool = 
         training_seconds=1.5,
         evaluation=evaluation(win),
         shap=list(SUMMARY),
-        explanation=explanation(warning),
+        explanation=explanation(session, index, win, contradiction=contradiction),
         stages_done=["trained", "evaluated", "attributed", "explained"],
     )
     session.rounds = [*session.rounds[:index], record]

@@ -24,7 +24,7 @@ def _text(summary: list[FeatureSummary], width: int = 40) -> str:
 def _pairs(text: str) -> list[tuple[str, str]]:
     """(feature name, effect words) per feature, most important first."""
     lines = [line.rstrip() for line in text.splitlines() if line.strip()]
-    return [(lines[i][12:].strip(), lines[i + 1].strip()) for i in range(0, len(lines), 2)]
+    return [(lines[i][11:].strip(), lines[i + 1].strip()) for i in range(0, len(lines), 2)]
 
 
 def test_distances_in_the_charts_own_words_with_marks_not_colour() -> None:
@@ -87,10 +87,10 @@ def test_the_chart_fits_the_side_panel() -> None:
         _item("distance_to_monster", 2.0, "rises", 0.9),
         _item("distance_to_goal", 1.0, "rises", 0.9),
     ]
-    assert all(len(line.rstrip()) <= 40 for line in _text(summary, width=80).splitlines())
+    assert all(len(line.rstrip()) <= 39 for line in _text(summary, width=80).splitlines())
 
 
 def test_bar_lengths_in_eighths() -> None:
-    assert bar(1.0) == "█" * 6
-    assert bar(0.0) == " " * 6
-    assert bar(0.5 + 1 / 48) == "███▏  "
+    assert bar(1.0) == "█" * 5
+    assert bar(0.0) == " " * 5
+    assert bar(0.5 + 1 / 40) == "██▋  "

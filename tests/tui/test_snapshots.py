@@ -127,13 +127,33 @@ def test_training_cancelled(snap_compare, sessions_dir: Path) -> None:
 
 
 def test_results_with_contradiction(snap_compare, sessions_dir: Path) -> None:
-    saved_session(sessions_dir, "Alice", rounds=1)
+    # An LLM reply that misreads the chart, with the warning `engine.explanation.checks`
+    # really gives (issue 13: the offline explainer cannot contradict itself).
+    saved_session(sessions_dir, "Alice", rounds=1, contradiction=True)
     assert snap_compare(build_app(sessions_dir), press=["enter"])
 
 
 def test_results_round_two_large(snap_compare, sessions_dir: Path) -> None:
+    # The offline explainer's own text and checks for round 2, with its Details part.
     saved_session(sessions_dir, "Alice", rounds=2)
     assert snap_compare(build_app(sessions_dir), press=["enter"], terminal_size=LARGE)
+
+
+def test_results_narrow_side_panel(snap_compare, sessions_dir: Path) -> None:
+    # 60x20: one column at a time; Tab shows the chart and the rounds (issue 13).
+    saved_session(sessions_dir, "Alice", rounds=2)
+    assert snap_compare(build_app(sessions_dir), press=["enter", "tab"], terminal_size=(60, 20))
+
+
+def test_games_list(snap_compare, sessions_dir: Path) -> None:
+    # g: the session's games; home, x: leave game 1 out (issue 11)
+    saved_session(sessions_dir, "Alice", rounds=1)
+    assert snap_compare(build_app(sessions_dir), press=["enter", "g", "home", "x"])
+
+
+def test_demonstration_small(snap_compare, sessions_dir: Path) -> None:
+    # 60x20: a smaller grid and the whole panel (issue 13)
+    assert snap_compare(build_app(sessions_dir), press=["n", "enter"], terminal_size=(60, 20))
 
 
 def test_replay(snap_compare, sessions_dir: Path) -> None:

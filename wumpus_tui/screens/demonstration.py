@@ -55,7 +55,7 @@ class DemonstrationScreen(Screen[None]):
         Binding("x", "include", "Take back"),
         Binding("g", "games", "Games"),
         # Not in the footer (room at 60 columns); help lists it.
-        Binding("escape", "leave", "Home", show=False),
+        Binding("escape", "leave", "Home", show=False, tooltip="Home screen (asks first)"),
         Binding("q", "quit_game", "Save & quit"),
     ]
 

@@ -137,7 +137,10 @@ class HelpScreen(ModalScreen[None]):
         if playing and not {"next_game", "train"} & set(actions):  # hidden until a game ends
             table.add_row("Space / Enter", "Next game (once a game has ended)")
         with Vertical(classes="dialog help-dialog"):
-            yield Static("Keys", classes="dialog-title")
+            yield Static(
+                "Keys  (the game's rules and how to read the results follow: ↓ or PgDn)",
+                classes="dialog-title",
+            )
             with VerticalScroll():
                 yield Static(table)
                 yield Static(

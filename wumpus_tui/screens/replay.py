@@ -119,7 +119,7 @@ class ReplayScreen(Screen[None]):
         self.query_one("#replay-tally", Static).update(
             f"Games finished: {sum(tally.values())}\n"
             f"  won {tally['goal']}   eaten {tally['eaten']}\n"
-            f"  holes {tally['hole']}   out of steps {tally['timeout']}"
+            f"  holes {tally['hole']}   out of moves {tally['timeout']}"
         )
 
     def _restart_timer(self) -> None:

@@ -17,8 +17,8 @@ from textual.widgets import Footer, Markdown, Static
 from engine.session import RoundRecord
 from wumpus_tui.games import learned_from_line
 from wumpus_tui.widgets.round_history import RoundHistory
+from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, ShapChart
 from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
-from wumpus_tui.widgets.shap_chart import ShapChart
 
 CHECK_TITLES = {
     "contradiction": "⚠ Contradiction",
@@ -116,7 +116,8 @@ class ResultsScreen(Screen[None]):
                 checks = record.explanation.checks if record.explanation else ()
                 for check in checks:
                     title = CHECK_TITLES.get(check.kind, check.kind)
-                    feature = f" ({check.feature})" if check.feature else ""
+                    label = FEATURE_LABELS.get(check.feature or "", check.feature)
+                    feature = f" ({label})" if check.feature else ""
                     yield Static(
                         f"{title}{feature}\n{check.message}",
                         classes=f"check check-{check.kind}",

@@ -74,7 +74,7 @@ def effect_word(item: FeatureSummary, total: float) -> str:
     return f"{words} {RIGHT if item.effect == intent else WRONG}"
 
 
-BAR_WIDTH = 6
+BAR_WIDTH = 5
 
 
 def bar(fraction: float, width: int = BAR_WIDTH) -> str:
