@@ -13,11 +13,12 @@ from engine.session import RoundRecord
 def history_table(rounds: Sequence[RoundRecord]) -> Table:
     """Round, win rate, mean return, eaten, hole and out-of-moves rates, the user's rating.
 
-    "out of moves" (a game that ran to the step limit) has its own column: an agent that stands
-    still loses that way, and the other columns would not show it (issue 11).
+    "timed out" (out of moves: a game that ran to the step limit) has its own column: an agent
+    that stands still loses that way, and the other columns would not show it (issue 11).
     """
-    table = Table(box=None, header_style="bold", pad_edge=False)
-    for name in ("round", "won", "score", "eaten", "hole", "out of\nmoves", "rated"):
+    # One space between columns: seven columns fit the side panel's 39 at 80x24.
+    table = Table(box=None, header_style="bold", pad_edge=False, padding=(0, 1, 0, 0))
+    for name in ("round", "won", "score", "eaten", "hole", "timed\nout", "rated"):
         table.add_column(name, justify="right")
     for record in rounds:
         ev = record.evaluation
