@@ -79,20 +79,26 @@ explainer reads its words from the same numbers as the checks."""
 
 
 def explanation(
-    session: Session, index: int, win: float, *, contradiction: bool = False
+    session: Session,
+    index: int,
+    win: float,
+    training_ids: list[str],
+    *,
+    contradiction: bool = False,
 ) -> Explanation:
     """The round's explanation as the pipeline makes it, with the real checks
     (`engine.explanation.checks`): the offline explainer's, or with `contradiction` an LLM
     reply that contradicts the Shapley values."""
-    training = session.demonstrations_of_round(index)
+    training = [session.demonstration(i) for i in training_ids]
+    left_out = [d for d in session.demonstrations if d.round <= index and d.excluded]
     context = ExplanationContext(
         world=session.world,
         summary=SUMMARY,
         evaluation=evaluation(win),
         round_number=index,
         previous=tuple(r.evaluation for r in session.rounds[:index] if r.evaluation),
-        training_outcomes=Counter(d.outcome for d in training if not d.excluded),
-        excluded_games=tuple(session.game_label(d.id) for d in training if d.excluded),
+        training_outcomes=Counter(d.outcome for d in training),
+        excluded_games=tuple(session.game_label(d.id) for d in left_out),
     )
     if not contradiction:
         return offline_explanation(context)
@@ -152,7 +158,7 @@ def fill_round(
         training_seconds=1.5,
         evaluation=evaluation(win),
         shap=list(SUMMARY),
-        explanation=explanation(session, index, win, contradiction=contradiction),
+        explanation=explanation(session, index, win, ids + sampled, contradiction=contradiction),
         stages_done=["trained", "evaluated", "attributed", "explained"],
     )
     session.rounds = [*session.rounds[:index], record]
