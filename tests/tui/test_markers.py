@@ -56,3 +56,30 @@ async def test_the_question_being_answered_carries_a_marker(sessions_dir: Path) 
         await pilot.press("enter", "f", "6", *"yes", "enter")
         marked = [str(q.render()) for q in app.screen.query("FieldLabel")]
         assert [m[:2] for m in marked[:3]] == ["  ", "› ", "  "]
+
+
+async def test_all_four_examples_show_at_80x24(sessions_dir: Path, tmp_path: Path) -> None:
+    examples = tmp_path / "examples"
+    examples.mkdir()
+    for k in range(4):  # names long enough to take two lines each, like the shipped ones
+        saved_session(examples, f"Example {k}: naive demonstrations, a long name", rounds=1)
+    saved_session(sessions_dir, "Alice", demonstrations=3)
+    app = build_app(sessions_dir, examples_dir=examples)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.pause()
+        listing = app.screen.query_one("#examples")
+        assert listing.option_count == 4
+        lines = listing.region.height - 2  # inside its border
+        assert listing.virtual_size.height <= lines, "an example is below the fold"
+        assert listing.region.bottom <= 23  # above the footer
+
+
+async def test_a_resumed_game_names_the_last_game(sessions_dir: Path) -> None:
+    session = saved_session(sessions_dir, demonstrations=7)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        last = str(app.screen.query_one("#demo-last").render())
+        assert "—" not in last
+        demo = session.demonstrations[-1]
+        assert last.startswith("Last game: game 7, you ") and f"after {demo.length} step" in last
