@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 from pathlib import Path
 
 from tests.tui.conftest import build_app, play_one, saved_session
@@ -76,3 +77,13 @@ async def test_the_first_game_screen_gives_the_scoring_and_the_steps_left(
         assert "0 · 100 left" in str(app.screen.query_one("#demo-steps").render())
         await pilot.press("right")
         assert "1 · 99 left" in str(app.screen.query_one("#demo-steps").render())
+
+
+async def test_game_help_names_the_keys_that_wait_for_a_game_to_end(sessions_dir: Path) -> None:
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "enter", "question_mark")
+        await pilot.press("pagedown")  # below the keys shown first
+        await pilot.pause()
+        text = html.unescape(app.export_screenshot()).replace("\xa0", " ")
+        assert "Leave that game out of learning" in text and "Your games" in text

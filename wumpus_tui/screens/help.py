@@ -136,6 +136,8 @@ class HelpScreen(ModalScreen[None]):
         playing = any(action.startswith("move(") for action in actions)
         if playing and not {"next_game", "train"} & set(actions):  # hidden until a game ends
             table.add_row("Space / Enter", "Next game (once a game has ended)")
+            table.add_row("x", "Leave that game out of learning (again: take it back)")
+            table.add_row("g", "Your games: leave any out, or take that back")
         with Vertical(classes="dialog help-dialog"):
             yield Static(
                 "Keys  (the game's rules and how to read the results follow: ↓ or PgDn)",
