@@ -12,7 +12,6 @@ import contextlib
 import dataclasses
 import signal
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -21,13 +20,19 @@ from textual.app import App
 from textual.binding import Binding, BindingType
 from textual.screen import Screen
 
+from wumpus_tui.app_options import (  # EXAMPLES_DIR: re-exported, scripts import it here
+    EXAMPLES_DIR,  # noqa: F401
+    AppOptions,
+    default_settings_path,
+    now_iso,
+    size_class,
+)
 from wumpus_tui.messages import ProgressInfo
 from wumpus_tui.round_work import RoundWork
 from wumpus_tui.theme import (
     DEFAULT_THEME,
     HIGH_CONTRAST,
     HIGH_CONTRAST_THEME,
-    SETTINGS_FILE_NAME,
     UISettings,
 )
 
@@ -41,8 +46,6 @@ if TYPE_CHECKING:
 
 MIN_WIDTH, MIN_HEIGHT = 60, 20
 """Below this the layout cannot be read; 80x24 is the size it is designed for."""
-EXAMPLES_DIR = Path(__file__).resolve().parents[1] / "sessions"
-"""The repository's example sessions (present in a source checkout)."""
 
 
 class WumpusApp(RoundWork, App[int]):
@@ -61,6 +64,8 @@ class WumpusApp(RoundWork, App[int]):
         # which would then show `?` on screens where it types).
         Binding("f1", "help", "Help", show=False),
         Binding("f2,ctrl+t", "toggle_contrast", "Contrast"),
+        # The same keys off the footer below 80 columns, where the footer has no room for it.
+        Binding("f2,ctrl+t", "contrast_off_footer", "Contrast", show=False),
     ]
 
     def __init__(
@@ -84,6 +89,7 @@ class WumpusApp(RoundWork, App[int]):
         self.current: OpenSession | None = None
         self.latest_progress: tuple[ProgressInfo, tuple[float, ...]] | None = None
         self._quitting = False
+        self._size_class = "normal"
         self._asking_to_quit = False
         self.farewell: str | None = None
         """Printed by `run_app` after a quit that saved: where the session stands."""
@@ -149,8 +155,18 @@ class WumpusApp(RoundWork, App[int]):
         self.check_size(event.size.width, event.size.height)
 
     def check_size(self, width: int, height: int) -> None:
-        """Cover everything with a clear message while the terminal is below the minimum."""
+        """Cover everything with a clear message while the terminal is below the minimum;
+        mark the App `-small` (below 80x24) or `-large` (from 110x36) for the stylesheet."""
         from wumpus_tui.screens.too_small import TooSmallScreen
+
+        size = size_class(width, height)
+        if self._size_class != size:
+            self._size_class = size
+            self.set_class(size == "small", "-small")
+            self.set_class(size == "large", "-large")
+            self.refresh_bindings()
+            for grid in self.query("WorldGrid"):
+                grid.refresh(layout=True)
 
         small = width < MIN_WIDTH or height < MIN_HEIGHT
         on_top = isinstance(self.screen, TooSmallScreen)
@@ -302,6 +318,23 @@ class WumpusApp(RoundWork, App[int]):
 
     # -- actions -----------------------------------------------------------------------------
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Below 80 columns the Contrast key leaves the footer (it still works)."""
+        if action == "toggle_contrast":
+            return self._size_class != "small"
+        if action == "contrast_off_footer":
+            return self._size_class == "small"
+        return True
+
+    def action_contrast_off_footer(self) -> None:
+        """F2 where the footer has no room for it: the same switch."""
+        self.action_toggle_contrast()
+
+    @property
+    def size_class(self) -> str:
+        """'small' (below 80x24), 'normal' or 'large' (from 110x36): layouts follow it."""
+        return self._size_class
+
     def action_help(self) -> None:
         """List every key of the current screen and the global ones."""
         from wumpus_tui.screens.help import HelpScreen
@@ -316,40 +349,6 @@ class WumpusApp(RoundWork, App[int]):
         self.ui_settings.save(self.settings_path)
         state = "on" if self.theme == HIGH_CONTRAST_THEME else "off"
         self.notify(f"High contrast {state} (F2 switches it back).", timeout=3)
-
-
-@dataclass(frozen=True)
-class AppOptions:
-    """What `make_app` and `WumpusApp` accept besides the sessions folder (written once here).
-
-    Tests and benchmarks inject fakes through these; the CLI only sets the explainer,
-    `session` and `handle_signals`.
-    """
-
-    explainer_settings: Any = None
-    """`ExplainerSettings` from the environment; None reads it when a round explains."""
-    seed: int = 0
-    """Seed of the demonstration worlds."""
-    clock: Callable[[], str] | None = None
-    """Returns the current ISO 8601 time (tests fix it)."""
-    round_runner: RoundRunner | None = None
-    """The round pipeline (None: the engine's)."""
-    examples_dir: Path | None = EXAMPLES_DIR
-    """Folder of example sessions listed on the home screen."""
-    settings_path: Path | None = None
-    """The UI settings file (theme); `make_app` picks a default."""
-    session: str | Path | None = None
-    """A session to open at start (`--session`)."""
-    handle_signals: bool = False
-    """Install the SIGHUP handler (the real terminal app)."""
-    on_ready: Callable[[WumpusApp], None] | None = None
-    """Called once the first frame is up (tests, benchmarks)."""
-    replay_autoplay: bool = True
-    """The replay plays at once (tests start it paused)."""
-    warm_up: bool = True
-    """Import the training stack in a thread after the first frame."""
-    store: SessionStore | None = None
-    """The sessions store (None: one on the sessions folder; tests inject failing storage)."""
 
 
 def make_app(
@@ -372,22 +371,6 @@ def make_app(
         options["settings_path"] = default_settings_path(folder)
     fields = AppOptions(explainer_settings=explainer_settings, seed=seed, clock=clock, **options)
     return WumpusApp(folder, fields)
-
-
-def now_iso() -> str:
-    """The current UTC time (ISO 8601), imported lazily from the engine."""
-    from engine.demonstrations import now_iso as engine_now
-
-    return engine_now()
-
-
-def default_settings_path(folder: Path | None) -> Path:
-    """Where the UI settings live: the sessions folder if given, else the user config dir."""
-    if folder is not None:
-        return folder / SETTINGS_FILE_NAME
-    from platformdirs import user_config_dir
-
-    return Path(user_config_dir("wumpus-tui", appauthor=False)) / "settings.json"
 
 
 def run_app(sessions_dir: Path | None, session: str | None, explainer_settings: Any) -> int:

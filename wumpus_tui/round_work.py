@@ -11,17 +11,16 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import os
 import sys
 import threading
 import time
 import traceback
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from textual import work
 from textual.worker import Worker, WorkerState, get_current_worker
 
+from wumpus_tui.error_log import log_failure, redact_text
 from wumpus_tui.messages import (
     ProgressInfo,
     RoundCancelled,
@@ -42,9 +41,8 @@ WARM_MODULES = ("torch", "scipy.stats", "engine.irl", "engine.attribution", "eng
 
 STOP_TIMEOUT = 2.0
 """Seconds quitting waits for the round's thread to stop before it shuts the thread out."""
-
-LOG_FOLDER, LOG_NAME = ".logs", "wumpus-tui.log"
-"""The error log: `<sessions folder>/.logs/wumpus-tui.log` (folder 0700, file 0600)."""
+HANGUP_EXIT_CODE = 128 + 1
+"""The exit code after SIGHUP (signal 1) once the session is saved."""
 
 
 class RoundGate:
@@ -89,56 +87,13 @@ class RoundGate:
             return None if self._adopted else self.last_saved
 
 
-def redact_text(text: str) -> str:
-    """`text` without the values of secret-looking environment variables (API keys)."""
-    from engine.session.redaction import redact_plain, redact_secrets
-
-    text = redact_secrets(text.encode("utf-8", "replace")).decode("utf-8", "replace")
-    return redact_plain(text)
-
-
-def write_log(folder: Path, text: str) -> Path:
-    """Append `text` (secrets redacted) to the error log under `folder`; the log's path.
-
-    The folder is made 0700 and the file 0600 (a traceback can hold paths and data), and a
-    symlink in their place is refused rather than followed.
-    """
-    logs = Path(folder) / LOG_FOLDER
-    if logs.is_symlink():
-        raise OSError(f"{logs} is a symbolic link")
-    logs.mkdir(mode=0o700, parents=True, exist_ok=True)
-    os.chmod(logs, 0o700)
-    path = logs / LOG_NAME
-    from engine.file_limits import open_for_writing
-
-    # Issue 12: a FIFO as the log froze the app; a regular file only, opened non-blocking.
-    fd = open_for_writing(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND)
-    try:
-        os.fchmod(fd, 0o600)
-        data = memoryview(redact_text(text.rstrip("\n") + "\n\n").encode("utf-8", "replace"))
-        while data:
-            data = data[os.write(fd, data) :]
-    finally:
-        os.close(fd)
-    return path
-
-
-def log_failure(folder: Path, text: str) -> str:
-    """Write `text` to the error log; one sentence saying where it is (or why it is not)."""
-    try:
-        path = write_log(folder, text)
-    except OSError as error:
-        return f"The technical details could not be written to a log ({error.strerror or error})."
-    home = Path.home()
-    shown = f"~/{path.relative_to(home)}" if path.is_relative_to(home) else str(path)
-    return f"The technical details are in {shown}."
-
-
 class RoundWork:
     """Start, cancel and follow the round pipeline, and leave the app (mixed into the App)."""
 
     _round_gate: RoundGate | None = None
     """The running (or last) round thread's gate to the session file."""
+    _cancel_asked: bool = False
+    """The "Cancel the training?" question is open (the round may finish under it)."""
 
     @work(thread=True, exit_on_error=False, group="warm-up")
     def warm_up(self) -> None:
@@ -266,7 +221,23 @@ class RoundWork:
         if self._round_gate is not None:
             self._round_gate.adopted()
         if not self._quitting:
+            asked = self._cancel_asked
+            self._cancel_asked = False  # the question is closed with the training screen
             self.show_phase()
+            if asked:
+                self.show_finished_before_cancel()
+
+    def show_finished_before_cancel(self) -> None:
+        """Say, until it is read, that the round had finished before a cancel could stop it."""
+        from wumpus_tui.screens.notice import NoticeScreen
+
+        self.push_screen(
+            NoticeScreen(
+                "Training had already finished",
+                "The round finished before it could be cancelled, so nothing was cancelled. "
+                "These are its results; everything is saved.",
+            )
+        )
 
     def on_round_cancelled(self, message: RoundCancelled) -> None:
         """Tell the training screen; everything finished so far is saved."""
@@ -368,21 +339,32 @@ class RoundWork:
             with contextlib.suppress(Exception):
                 print(report, file=sys.__stderr__, flush=True)
         self.close_session()
-        code = 0 if error is None else 1
+        # 128 + SIGHUP, as a shell reports a process the hangup ended: scripts and ssh wrappers
+        # must not read a dropped connection as a clean exit (issue 13). 1: not even saved.
+        code = HANGUP_EXIT_CODE if error is None else 1
         self.exit(code, return_code=code)
 
     def action_interrupt(self) -> None:
         """ctrl+c: ask whether to cancel the running work; otherwise do nothing."""
         from wumpus_tui.screens.confirm import ConfirmScreen
 
-        if not self.round_running or isinstance(self.screen, ConfirmScreen):
+        if isinstance(self.screen, ConfirmScreen):
             return
+        if not self.round_running:
+            self.notify(
+                "Nothing is running, so there is nothing to cancel. To leave, press q: "
+                "your work is saved.",
+                title="Ctrl+C",
+            )
+            return
+        self._cancel_asked = True
 
         def answered(cancel: bool | None) -> None:
+            self._cancel_asked = False
             if not cancel:
                 return
             if not self.round_running:  # it finished while the question was open
-                self.notify("Training had already finished: nothing was cancelled.")
+                self.show_finished_before_cancel()
                 return
             self.cancel_round()
             stopping = getattr(self.screen, "show_stopping", None)

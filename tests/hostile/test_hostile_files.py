@@ -240,7 +240,7 @@ def test_the_theme_file_gets_the_session_files_protections(tmp_path: Path) -> No
 
 
 def test_a_fifo_as_the_error_log_does_not_block(tmp_path: Path) -> None:
-    from wumpus_tui.round_work import LOG_FOLDER, LOG_NAME, log_failure
+    from wumpus_tui.error_log import LOG_FOLDER, LOG_NAME, log_failure
 
     (tmp_path / LOG_FOLDER).mkdir(mode=0o700)
     os.mkfifo(tmp_path / LOG_FOLDER / LOG_NAME)

@@ -31,7 +31,9 @@ class ReplayScreen(Screen[None]):
     """Watch the agent; Escape goes back to the results (nothing is lost)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("space,p", "pause", "Play/Pause"),
+        # One word, the one the key does now: the footer must fit 60 columns.
+        Binding("space,p", "pause", "Pause", tooltip="Pause or play"),
+        Binding("space,p", "play", "Play", tooltip="Pause or play"),
         # One footer entry for both speed keys, so the footer fits 80 columns.
         Binding(
             "plus,equals_sign,right_square_bracket",
@@ -41,7 +43,7 @@ class ReplayScreen(Screen[None]):
             tooltip="Faster",
         ),
         Binding("minus,left_square_bracket", "slower", "Slower", show=False),
-        Binding("n", "next_episode", "Next game"),
+        Binding("n", "next_episode", "Next", tooltip="Next game"),
         Binding("escape,b", "back", "Back", key_display="esc"),
     ]
 
@@ -58,7 +60,8 @@ class ReplayScreen(Screen[None]):
         self.frames: list[GridState] = []
         self.frame = 0
         self.outcome = ""
-        self.speed_index = 2
+        remembered = app.ui_settings.replay_speed
+        self.speed_index = min(range(len(SPEEDS)), key=lambda i: abs(SPEEDS[i] - remembered))
         self.paused = not getattr(app, "replay_autoplay", True)
         self.timer: Timer | None = None
 
@@ -116,7 +119,7 @@ class ReplayScreen(Screen[None]):
         self.query_one("#replay-tally", Static).update(
             f"Games finished: {sum(tally.values())}\n"
             f"  won {tally['goal']}   eaten {tally['eaten']}\n"
-            f"  holes {tally['hole']}   out of steps {tally['timeout']}"
+            f"  holes {tally['hole']}   out of moves {tally['timeout']}"
         )
 
     def _restart_timer(self) -> None:
@@ -124,9 +127,22 @@ class ReplayScreen(Screen[None]):
             self.timer.stop()
         self.timer = self.set_interval(1 / SPEEDS[self.speed_index], self._tick, pause=self.paused)
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Space says "Pause" while playing and "Play" while paused."""
+        if action == "pause":
+            return not self.paused
+        if action == "play":
+            return self.paused
+        return True
+
+    def action_play(self) -> None:
+        """Go on after a pause."""
+        self.action_pause()
+
     def action_pause(self) -> None:
         """Pause or go on."""
         self.paused = not self.paused
+        self.refresh_bindings()
         if self.timer is not None:
             if self.paused:
                 self.timer.pause()
@@ -136,13 +152,18 @@ class ReplayScreen(Screen[None]):
 
     def action_faster(self) -> None:
         """More steps a second."""
-        self.speed_index = min(self.speed_index + 1, len(SPEEDS) - 1)
-        self._restart_timer()
-        self._draw()
+        self._set_speed(min(self.speed_index + 1, len(SPEEDS) - 1))
 
     def action_slower(self) -> None:
         """Fewer steps a second."""
-        self.speed_index = max(self.speed_index - 1, 0)
+        self._set_speed(max(self.speed_index - 1, 0))
+
+    def _set_speed(self, index: int) -> None:
+        """Change the speed and remember it for the next time (a preference of the person)."""
+        self.speed_index = index
+        settings = self.app.ui_settings
+        settings.replay_speed = SPEEDS[index]
+        settings.save(self.app.settings_path)
         self._restart_timer()
         self._draw()
 

@@ -15,8 +15,10 @@ from textual.screen import Screen
 from textual.widgets import Footer, Markdown, Static
 
 from engine.session import RoundRecord
+from wumpus_tui.games import learned_from_line
 from wumpus_tui.widgets.round_history import RoundHistory
-from wumpus_tui.widgets.shap_chart import ShapChart
+from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, ShapChart
+from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
 
 CHECK_TITLES = {
     "contradiction": "⚠ Contradiction",
@@ -25,6 +27,13 @@ CHECK_TITLES = {
     "error": "⚠ Explainer failed",
     "information": "ℹ Note",
 }
+
+
+PANEL_HINTS = {
+    False: "Tab: the chart, the rounds and the games learned from",
+    True: "Tab: back to the explanation",
+}
+"""Below 80x24 one column shows at a time; this line says how to reach the other."""
 
 
 def metrics_line(record: RoundRecord) -> str:
@@ -81,10 +90,21 @@ class ResultsScreen(Screen[None]):
     """Results of one round; keys w watch, c correct, f finish (b home once finished)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("w", "watch", "Watch agent"),
-        Binding("c", "correct", "Correct it"),
+        # Short words: the footer must fit 60 columns (issue 13); help says more.
+        Binding("w", "watch", "Watch", tooltip="Watch the agent play"),
+        Binding("c", "correct", "Correct", tooltip="Correct it: rate it, then 5 more games"),
         Binding("f", "finish", "Finish"),
         Binding("b", "home", "Home"),
+        Binding("g", "games", "Games"),
+        # Tab between the explanation and the side panel; below 80x24 only one shows at a
+        # time, and Tab switches which.
+        Binding(
+            "tab,shift+tab",
+            "switch_panel",
+            "Chart & rounds",
+            show=False,
+            tooltip="Switch between the explanation and the chart and rounds",
+        ),
     ]
 
     def __init__(self, round_index: int, *, finished: bool = False) -> None:
@@ -105,6 +125,7 @@ class ResultsScreen(Screen[None]):
         wins = f": the agent won {ev.win_rate:.0%} of its games" if ev else ""
         yield Static(f"Round {self.round_index} results{wins}", classes="heading")
         yield Static(metrics_line(record), id="metrics")
+        yield Static(PANEL_HINTS[False], id="panel-hint")
         with Horizontal(id="results-body"):
             with VerticalScroll(id="explanation-box"):
                 if condition == "explained" and record.explanation is not None:
@@ -128,7 +149,8 @@ class ResultsScreen(Screen[None]):
                 checks = record.explanation.checks if record.explanation else ()
                 for check in checks:
                     title = CHECK_TITLES.get(check.kind, check.kind)
-                    feature = f" ({check.feature})" if check.feature else ""
+                    label = FEATURE_LABELS.get(check.feature or "", check.feature)
+                    feature = f" ({label})" if check.feature else ""
                     yield Static(
                         f"{title}{feature}\n{check.message}",
                         classes=f"check check-{check.kind}",
@@ -137,14 +159,12 @@ class ResultsScreen(Screen[None]):
                 if condition != "none":
                     yield Static("What the agent's reward depends on", classes="section")
                     yield ShapChart(record.shap, id="shap")
-                    yield Static(
-                        "rises / falls: how the reward changes as the value grows "
-                        "(for a distance, falls = drawn toward it); mixed: no clear "
-                        "direction; weak: hardly counts; unclear: too few values seen",
-                        classes="chart-note",
-                    )
+                    yield Static(CHART_LEGEND, classes="chart-note", markup=False)
                 yield Static("Rounds so far", classes="section")
                 yield RoundHistory(self.app.session.rounds[: self.round_index + 1], id="history")
+                learned = learned_from_line(self.app.session, record)
+                if learned:
+                    yield Static(learned, id="learned-from", markup=False)
         yield Footer(compact=True)
 
     def on_mount(self) -> None:
@@ -194,6 +214,19 @@ class ResultsScreen(Screen[None]):
     def action_finish(self) -> None:
         """Rate the agent, then the closing interview."""
         self._rate_then("finish")
+
+    def action_switch_panel(self) -> None:
+        """The other column: explanation, or the checks, chart and rounds beside it."""
+        to_side = self.focused is None or self.focused.id != "results-side"
+        self.set_class(to_side, "-side")
+        self.query_one("#panel-hint", Static).update(PANEL_HINTS[to_side])
+        self.query_one("#results-side" if to_side else "#explanation-box").focus()
+
+    def action_games(self) -> None:
+        """The list of the session's games (leave games out of later rounds)."""
+        from wumpus_tui.screens.games import GamesScreen
+
+        self.app.push_screen(GamesScreen())
 
     def action_home(self) -> None:
         """Back to the home screen (everything is saved)."""
