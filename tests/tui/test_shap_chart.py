@@ -5,7 +5,7 @@ from __future__ import annotations
 from rich.console import Console
 
 from engine.attribution.types import FeatureSummary
-from engine.explanation.offline import _TITLES as EXPLANATION_TITLES
+from engine.explanation.offline_words import TITLES as EXPLANATION_TITLES
 from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, bar, shap_table
 
 
