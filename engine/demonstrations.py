@@ -30,7 +30,9 @@ class Step(BaseModel):
     monster: int = Field(ge=0, description="monster cell before the step")
     intended_action: int = Field(ge=0, le=3, description="0 left, 1 down, 2 right, 3 up")
     executed_action: int = Field(ge=0, le=3, description="the action the world executed")
-    reward: float = Field(description="ground-truth reward received for this step")
+    reward: float = Field(
+        allow_inf_nan=False, description="ground-truth reward received for this step"
+    )
 
 
 class Demonstration(BaseModel):
@@ -51,7 +53,9 @@ class Demonstration(BaseModel):
     final_agent: int = Field(ge=0, description="agent cell after the last step")
     final_monster: int = Field(ge=0, description="monster cell after the last step")
     outcome: Outcome
-    return_: float = Field(alias="return", description="sum of the steps' rewards")
+    return_: float = Field(
+        alias="return", allow_inf_nan=False, description="sum of the steps' rewards"
+    )
     source: DemonstrationSource = "human"
     created_at: str | None = Field(default=None, description="ISO 8601 time it was finished")
     excluded: bool = Field(
