@@ -56,7 +56,9 @@ class ExplanationContext:
     `previous` holds the earlier rounds' evaluations, oldest first, so trends can be named.
     `training_outcomes` counts the round's training games by how they ended (goal, hole,
     eaten, timeout); `excluded_games` names the games the person left out of learning
-    ("game 4"), so the explanation can say what it did not learn from.
+    ("game 4"), so the explanation can say what it did not learn from; `stalled_games` names
+    the included training games that ran out of moves (a game left standing teaches the
+    agent to stand), so the person can leave one out that they did not mean.
     """
 
     world: WorldSettings
@@ -66,6 +68,7 @@ class ExplanationContext:
     previous: tuple[EvaluationResult, ...] = ()
     training_outcomes: Mapping[str, int] = field(default_factory=dict)
     excluded_games: tuple[str, ...] = ()
+    stalled_games: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         """Reject contexts that would make a misleading prompt (why: checks key on names)."""
@@ -86,6 +89,7 @@ class ExplanationContext:
         object.__setattr__(self, "previous", tuple(self.previous))
         object.__setattr__(self, "training_outcomes", dict(self.training_outcomes))
         object.__setattr__(self, "excluded_games", tuple(self.excluded_games))
+        object.__setattr__(self, "stalled_games", tuple(self.stalled_games))
 
     def feature(self, name: str) -> FeatureSummary | None:
         """The summary row of feature `name`, or None if the round has none."""
@@ -223,6 +227,11 @@ def training_games_text(context: ExplanationContext) -> str:
         )
     else:
         lines.append("The person excluded no games.")
+    if context.stalled_games:
+        lines.append(
+            "These games the agent learned from ran out of moves: "
+            f"{', '.join(context.stalled_games)}."
+        )
     return "\n".join(lines)
 
 

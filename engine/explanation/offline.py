@@ -259,6 +259,13 @@ def offline_explanation(context: ExplanationContext) -> Explanation:
         changes = [f"- {rec.advice}" for rec in recommendations]
     else:
         changes = ["- Nothing needs to change: keep playing the way you do."]
+    if context.stalled_games:
+        names = ", ".join(context.stalled_games)
+        changes.append(
+            f"- {names[0].upper()}{names[1:]} ran out of moves: a game left standing teaches "
+            "the agent to stand still. If you did not mean it, leave it out of learning "
+            "(g, the list of your games)."
+        )
     changes.append(
         "- Always play each game as well as you can: the agent learns from everything you "
         "show it, mistakes included. A game that went wrong by accident can be left out "

@@ -31,10 +31,13 @@ def explanation_context(session: Session, index: int) -> ExplanationContext:
     previous = tuple(r.evaluation for r in session.rounds[:index] if r.evaluation is not None)
     weights = record.training_weights
     outcomes: dict[str, int] = {}
+    stalled: list[str] = []
     for demo_id in record.training_set:
         if weights.get(demo_id, 1.0) > 0:
             outcome = session.demonstration(demo_id).outcome
             outcomes[outcome] = outcomes.get(outcome, 0) + 1
+            if outcome == "timeout":
+                stalled.append(session.game_label(demo_id))
     excluded = tuple(session.game_label(d.id) for d in session.demonstrations if d.excluded)
     return ExplanationContext(
         world=session.world.to_config(),
@@ -44,4 +47,5 @@ def explanation_context(session: Session, index: int) -> ExplanationContext:
         previous=previous,
         training_outcomes=outcomes,
         excluded_games=excluded,
+        stalled_games=tuple(stalled),
     )

@@ -103,3 +103,13 @@ def test_excluded_games_are_named_in_the_text_and_the_prompt() -> None:
     assert "1 (7%) ran out of moves" in prompt
     assert "timeout" not in markdown  # people's words, not the outcome's key
     assert 'do not\nwrite "rho"' in prompt or 'write "rho"' in prompt
+
+
+def test_a_stalled_game_is_named_with_the_way_to_leave_it_out() -> None:
+    context = replace(
+        make_context(), training_outcomes={"goal": 14, "timeout": 1}, stalled_games=("game 16",)
+    )
+    markdown = OfflineExplainer().explain(context).markdown
+    assert "- Game 16 ran out of moves" in markdown and "leave it out of learning (g" in markdown
+    assert "These games the agent learned from ran out of moves: game 16." in build_prompt(context)
+    assert "Game 16" not in OfflineExplainer().explain(make_context()).markdown
