@@ -17,9 +17,7 @@ from engine.demonstrations import Demonstration
 from engine.planning import NAIVE, OPTIMAL, optimal_policy
 from engine.simulation import demonstration_id, run_episode
 from engine.world.config import WorldConfig
-from engine.world.dynamics import N_ACTIONS
-
-LEFT, DOWN, RIGHT, UP = range(4)
+from engine.world.dynamics import DOWN, LEFT, N_ACTIONS, RIGHT, UP
 
 
 @dataclass(frozen=True)
@@ -68,23 +66,18 @@ def _edge_wait(config: WorldConfig, agent: int) -> int | None:
     return None
 
 
-def _distance(config: WorldConfig, a: int, b: int) -> int:
-    (ar, ac), (br, bc) = config.world_map.row_col(a), config.world_map.row_col(b)
-    return abs(ar - br) + abs(ac - bc)
-
-
 def play_like_a_person(
     config: WorldConfig,
     person: Person,
     rng: np.random.Generator,
     *,
     stalled: bool,
-    careless: bool,
+    policy: np.ndarray,
     demo_id: str,
     round_index: int,
 ) -> Demonstration:
-    """One game by `person` (stalled: waits at the start, no key astray, until the limit)."""
-    policy = optimal_policy(config, NAIVE if careless else OPTIMAL)
+    """One game by `person` playing `policy[agent, monster]` (the careful or the careless
+    plan), with its waits and wrong keys; stalled: waits at the edge, no key astray."""
 
     def choose(agent: int, monster: int) -> int:
         meant = int(policy[agent, monster])
@@ -93,7 +86,7 @@ def play_like_a_person(
             meant = wait
         elif (
             wait is not None
-            and _distance(config, agent, monster) == 2
+            and config.world_map.manhattan(agent, monster) == 2
             and rng.random() < person.hesitation
         ):
             meant = wait  # let it pass (next to it, a wait could be caught)
@@ -131,6 +124,7 @@ def simulate_people(
             playing, size=round_half(person.careless_share * playing), replace=False
         )
     )
+    plans = {False: optimal_policy(config, OPTIMAL), True: optimal_policy(config, NAIVE)}
     games = []
     for i in range(n):
         stalled = i < person.stalled_games
@@ -140,7 +134,7 @@ def simulate_people(
                 person,
                 rng,
                 stalled=stalled,
-                careless=not stalled and (i - person.stalled_games) in careless,
+                policy=plans[not stalled and (i - person.stalled_games) in careless],
                 demo_id=demonstration_id(first_index + i),
                 round_index=round,
             )

@@ -228,7 +228,7 @@ def offline_recommendations(
         if rate >= OUTCOME_ADVICE_RATE:
             why = f"The agent {what} in {rate:.0%} of its games."
         else:
-            n = round(share * sum((training_outcomes or {}).values()))
+            n = (training_outcomes or {}).get(loss, 0)
             why = (
                 f"{n} of the games it learned from {OUTCOME_WORDS[loss]}, and it learns "
                 "from those too."

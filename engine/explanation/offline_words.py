@@ -74,7 +74,7 @@ def training_games_text(context: ExplanationContext) -> str:
             if counts.get(o, 0)
         ]
         if lost:
-            text += f" Of the others, {', '.join(lost)}; those count less than a won game."
+            text += f" Of the others, {', '.join(lost)}."
     if context.excluded_games:
         names = ", ".join(context.excluded_games)
         text += f" You left {names} out of learning, so the agent did not learn from them."

@@ -38,7 +38,14 @@ def explanation_context(session: Session, index: int) -> ExplanationContext:
             outcomes[outcome] = outcomes.get(outcome, 0) + 1
             if outcome == "timeout":
                 stalled.append(session.game_label(demo_id))
-    excluded = tuple(session.game_label(d.id) for d in session.demonstrations if d.excluded)
+    # Left out of this round: excluded games it could have learned from (its own or earlier
+    # rounds') and did not; a game excluded after the round trained on it was still learned.
+    trained = set(record.training_set)
+    excluded = tuple(
+        session.game_label(d.id)
+        for d in session.demonstrations
+        if d.excluded and d.round <= index and d.id not in trained
+    )
     return ExplanationContext(
         world=session.world.to_config(),
         summary=tuple(record.shap),

@@ -36,14 +36,14 @@ class Storage:
         """Create or truncate `path` (mode 0600), write all of `data`, flush and fsync it.
 
         A symlink at `path` is refused (ELOOP), not followed: the temporary file of a save
-        must never write through a link planted in the sessions folder.
+        must never write through a link planted in the sessions folder; a FIFO planted there
+        is refused too instead of blocking the save (`engine.file_limits.open_for_writing`).
         """
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, FILE_MODE)
+        from engine.file_limits import open_for_writing, write_all
+
+        fd = open_for_writing(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, FILE_MODE)
         try:
-            view = memoryview(data)
-            while view:
-                written = os.write(fd, view)
-                view = view[written:]
+            write_all(fd, data)
             self.fsync_file(fd, path)
         finally:
             os.close(fd)

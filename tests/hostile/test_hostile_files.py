@@ -261,3 +261,32 @@ def test_sessions_prints_every_name_in_any_encoding(tmp_path: Path) -> None:
         assert result.returncode == 0, result.stderr
         assert "Traceback" not in result.stderr
         assert "later.json" in result.stdout and "latin1.json" in result.stdout, result.stdout
+
+
+def test_a_fifo_as_a_sessions_temporary_file_is_refused_not_waited_on(tmp_path: Path) -> None:
+    """The session writer opens its temporary file as the theme file's is: a FIFO planted at
+    `.<id>.json.tmp` fails the save with a clear error instead of blocking it for ever."""
+    import threading
+
+    from engine.session import Session, SessionSaveError, SessionStore
+
+    store = SessionStore(tmp_path)
+    session = Session(id="fifo-000001", name="fifo")
+    store.save(session)
+    before = (tmp_path / "fifo-000001.json").read_bytes()
+    os.mkfifo(tmp_path / ".fifo-000001.json.tmp")
+    outcome: list[BaseException | None] = []
+
+    def save() -> None:
+        try:
+            store.save(session.model_copy(update={"name": "changed"}))
+            outcome.append(None)
+        except BaseException as error:
+            outcome.append(error)
+
+    worker = threading.Thread(target=save, daemon=True)
+    worker.start()
+    worker.join(timeout=10)
+    assert outcome, "the save blocked on the FIFO"
+    assert isinstance(outcome[0], SessionSaveError), outcome
+    assert (tmp_path / "fifo-000001.json").read_bytes() == before

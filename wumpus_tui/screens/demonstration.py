@@ -269,7 +269,9 @@ class DemonstrationScreen(Screen[None]):
         if demo is None:
             return
         set_excluded(self.app.session, demo.id, excluded)
-        self.app.save()
+        if not self.app.save():
+            set_excluded(self.app.session, demo.id, not excluded)  # not on disk: undo here too
+            return
         after = session_status(self.app.session)
         self.round_complete = after.phase not in ("demonstrating", "correcting")
         self._show_counts()

@@ -95,13 +95,18 @@ def keys_of(screen: Screen) -> list[tuple[str, str]]:
     return [(" / ".join(groups[g][0]), groups[g][1]) for g in order]
 
 
-RULES = (
-    "Guide A (you, or the agent) from S to G across the ice. A hole (H) or the monster (M) "
-    "ends the game; the monster walks its path (+) one square a turn. To wait a turn, walk "
-    "into the edge of the map. Score: +50 the goal, −1 a step, −10 caught, −5 a hole. "
-    "A game ends after 100 steps (out of moves)."
-)
-"""The game's rules and scoring (DESIGN §3), in the words of the game screen."""
+def rules_text(max_steps: int) -> str:
+    """The game's rules and scoring (DESIGN §3), in the words of the game screen, with the
+    session's own step limit."""
+    from wumpus_tui.screens.demonstration import SCORING, limit_text
+
+    return (
+        "Guide A (you, or the agent) from S to G across the ice. A hole (H) or the monster "
+        "(M) ends the game; the monster walks its path (+) one square a turn. To wait a turn, "
+        f"walk into the edge of the map. {SCORING} "
+        f"{limit_text(max_steps).removesuffix('.')} (out of moves)."
+    )
+
 
 READING = (
     "Won, Eaten, Hole, Timed out: the share of the agent's test games that ended each way "
@@ -151,7 +156,9 @@ class HelpScreen(ModalScreen[None]):
                     classes="help-note",
                 )
                 yield Static("The game", classes="help-section")
-                yield Static(RULES, id="help-rules", markup=False)
+                session = getattr(self.app, "session", None)
+                steps = session.world.max_steps if session is not None else 100
+                yield Static(rules_text(steps), id="help-rules", markup=False)
                 yield Static("Reading the results", classes="help-section")
                 yield Static(READING, id="help-reading", markup=False)
         yield Footer(compact=True)

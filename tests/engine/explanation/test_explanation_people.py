@@ -102,7 +102,7 @@ def test_excluded_games_are_named_in_the_text_and_the_prompt() -> None:
     assert "excluded these games from learning" in prompt and "game 4, game 9" in prompt
     assert "1 (7%) ran out of moves" in prompt
     assert "timeout" not in markdown  # people's words, not the outcome's key
-    assert 'do not\nwrite "rho"' in prompt or 'write "rho"' in prompt
+    assert 'do not\nwrite "rho", "Shapley" or "correlation" in it' in prompt
 
 
 def test_a_stalled_game_is_named_with_the_way_to_leave_it_out() -> None:
@@ -113,3 +113,28 @@ def test_a_stalled_game_is_named_with_the_way_to_leave_it_out() -> None:
     assert "- Game 16 ran out of moves" in markdown and "leave it out of learning (g" in markdown
     assert "These games the agent learned from ran out of moves: game 16." in build_prompt(context)
     assert "Game 16" not in OfflineExplainer().explain(make_context()).markdown
+
+
+def test_only_games_a_round_could_have_used_and_did_not_are_named_as_left_out() -> None:
+    """A game excluded after a round trained on it, or one from a later round, was not left
+    out of that round: the explanation of round 0 names neither."""
+    import sys
+    from pathlib import Path
+
+    from engine.loop.explanation_context import explanation_context
+
+    examples = Path(__file__).resolve().parents[3] / "sessions"
+    sys.path.insert(0, str(examples))
+    try:
+        import make_examples
+    finally:
+        sys.path.remove(str(examples))
+    session = make_examples.two_round_example()
+    later = next(d.id for d in session.demonstrations if d.round == 1)
+    session.demonstrations = [
+        d.model_copy(update={"excluded": d.id in ("d001", later)}) for d in session.demonstrations
+    ]
+    assert explanation_context(session, 0).excluded_games == ()
+    first = explanation_context(session, 1)
+    assert session.game_label(later) not in first.excluded_games
+    assert ("game 2" in first.excluded_games) == ("d001" not in session.rounds[1].training_set)
