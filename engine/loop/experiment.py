@@ -55,6 +55,10 @@ backend that was asked (None where the condition shows no explanation); `fallbac
 the round's explanations that came from the offline fallback instead (0 or 1)."""
 
 
+MAX_EXTRA = 100
+"""Most extra naive games played for a first round that has no won game yet."""
+
+
 @dataclass(frozen=True)
 class ExperimentSettings:
     """What to run: slip levels x seeds, corrective rounds, condition, explainer, evaluation.
@@ -231,6 +235,18 @@ def simulate_session(
         settings.initial_demonstrations,
         derive_seed(seed, 0, "demonstrate"),
     )
+    # A round never trains on failures alone (DESIGN §9): like a person asked for one more
+    # game, the naive demonstrator plays on until one of its games reached the goal.
+    extra = 0
+    while not any(d.outcome == "goal" for d in session.demonstrations) and extra < MAX_EXTRA:
+        extra += 1
+        session.demonstrations += simulate_demonstrations(
+            config,
+            "naive",
+            1,
+            derive_seed(seed + extra, 0, "demonstrate"),
+            first_index=len(session.demonstrations),
+        )
     demonstrator = CorrectiveDemonstrator()
     rows: list[dict[str, Any]] = []
     for index in range(settings.rounds + 1):

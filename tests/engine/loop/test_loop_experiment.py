@@ -42,3 +42,24 @@ def test_table_and_plots(tmp_path: Path) -> None:
     paths = write_violin_plots(result.sessions, tmp_path)
     assert [p.name for p in paths] == ["shap_violins_slip_0.png"]
     assert paths[0].read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_first_round_without_a_won_game_plays_on_until_one_wins() -> None:
+    """DESIGN §9: a round never trains on failures alone. With 3 naive games at slip 0.2 some
+    seeds win none; the simulated demonstrator plays on, as a person would be asked to."""
+    settings = ExperimentSettings(
+        slips=(0.2,),
+        seeds=tuple(range(12)),
+        rounds=0,
+        initial_demonstrations=3,
+        exact_evaluation=True,
+        workers=1,
+    )
+    result = run_experiment(settings)
+    assert len(result.rows) == 12
+    lengths = [len(s.demonstrations) for s in result.sessions]
+    assert max(lengths) > 3  # some seed needed more games
+    for session in result.sessions:
+        outcomes = [d.outcome for d in session.demonstrations]
+        assert "goal" in outcomes
+        assert "goal" not in outcomes[3:-1]  # it stopped at the first won extra game
