@@ -21,17 +21,18 @@ async def quit_wait(folder: Path) -> float:
     """Seconds from `q` to the app's exit while the round's stage ignores `should_stop`."""
     from engine.session import SessionStore
     from engine.simulation import simulate_demonstrations
-    from wumpus_tui.app import make_app
-    from wumpus_tui.messages import ProgressInfo
+    from engine.stages import RoundProgress, Stage
+    from wumpus_tui.factory import make_app
 
     store = SessionStore(folder)
     session = store.new_session("bench")
-    session.demonstrations = simulate_demonstrations(session.world.to_config(), "optimal", 15, 0)
+    demos = simulate_demonstrations(session.world.to_config(), "optimal", 15, 0)
+    session = session.model_copy(update={"demonstrations": demos})
     store.save(session)
     started, release = threading.Event(), threading.Event()
 
     def stuck_round(session: Any, *, progress: Any, **_: Any) -> Any:
-        progress(ProgressInfo("train", 0.5, "Learning", 1.0))
+        progress(RoundProgress(Stage.TRAIN, 0.5, "Learning", 1.0))
         started.set()
         release.wait(30)  # a stage that never looks at should_stop
         raise RuntimeError("released after the benchmark")
@@ -52,7 +53,7 @@ async def quit_wait(folder: Path) -> float:
 
 def main() -> None:
     """Measure the wait and print it against its target."""
-    from wumpus_tui.round_work import STOP_TIMEOUT
+    from wumpus_tui.round_worker import STOP_TIMEOUT
 
     with tempfile.TemporaryDirectory() as tmp:
         seconds = asyncio.run(quit_wait(Path(tmp)))

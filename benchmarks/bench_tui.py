@@ -25,7 +25,7 @@ KEY_TARGET = 0.016
 
 FIRST_FRAME = """
 import sys, time
-from wumpus_tui.app import make_app, EXAMPLES_DIR
+from wumpus_tui.factory import make_app, EXAMPLES_DIR
 
 def ready(app):
     print("READY", time.time(), flush=True)
@@ -63,7 +63,7 @@ def _session(folder: Path, demonstrations: int) -> str:
     store = SessionStore(folder)
     session = store.new_session("bench", world=WorldSettings(slip=0.1))
     demos = simulate_demonstrations(session.world.to_config(), "optimal", demonstrations, 0)
-    session.demonstrations = demos
+    session = session.model_copy(update={"demonstrations": demos})
     store.save(session)
     return session.id
 
@@ -75,7 +75,7 @@ async def training_stall(folder: Path, *, warm: bool) -> tuple[float, float, flo
     before the session opens, as when a person plays 15 games first; otherwise the round
     starts at launch and pays the import while it trains.
     """
-    from wumpus_tui.app import make_app
+    from wumpus_tui.factory import make_app
 
     session_id = _session(folder, 15)
     app = make_app(folder, examples_dir=None, replay_autoplay=False)
@@ -103,7 +103,7 @@ async def training_stall(folder: Path, *, warm: bool) -> tuple[float, float, flo
 
 async def key_to_redraw(folder: Path, presses: int = 60) -> tuple[float, float]:
     """Median and worst seconds from a movement key to the end of the grid's redraw."""
-    from wumpus_tui.app import make_app
+    from wumpus_tui.factory import make_app
     from wumpus_tui.widgets.world_grid import WorldGrid
 
     app = make_app(folder, examples_dir=None, replay_autoplay=False)

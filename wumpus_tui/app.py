@@ -1,17 +1,17 @@
-"""The Textual app: the factory tests use, the App that owns the session and the round worker.
+"""The Textual app: the App that holds the open session and decides which screen comes next.
 
-The App holds what must outlive a screen (the open session, its lock, the training worker)
-and decides which screen the session's status calls for, so a resume lands where the user
-left. Screens only show things and report what the user did.
+The App holds what must outlive a screen (the workspace with the open session and its lock,
+the round worker) and is the session's one writer: screens call its methods with what the
+user did, the round worker posts each new session, and only the App saves (through the
+Textual-free `Workspace`). It picks the screen the session's status calls for, so a resume
+lands where the user left. `factory.py` builds it.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
-import dataclasses
 import signal
-from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -19,36 +19,33 @@ from textual import events
 from textual.app import App
 from textual.binding import Binding, BindingType
 from textual.screen import Screen
+from textual.worker import Worker, WorkerState
 
-from wumpus_tui.app_options import (  # EXAMPLES_DIR: re-exported, scripts import it here
-    EXAMPLES_DIR,  # noqa: F401
-    AppOptions,
-    default_settings_path,
-    now_iso,
-    size_class,
-)
-from wumpus_tui.messages import ProgressInfo
-from wumpus_tui.round_work import RoundWork
-from wumpus_tui.theme import (
-    DEFAULT_THEME,
-    HIGH_CONTRAST,
-    HIGH_CONTRAST_THEME,
-    UISettings,
-)
+from wumpus_tui.exits import Exits
+from wumpus_tui.round_worker import RoundWorker, warm_up
+from wumpus_tui.screens import ListsSessions
+from wumpus_tui.theme import DEFAULT_THEME, HIGH_CONTRAST, HIGH_CONTRAST_THEME, UISettings
+from wumpus_tui.workspace import Workspace
 
 if TYPE_CHECKING:
     from engine.demonstrations import Demonstration
-    from engine.session import OpenSession, SessionStore
+    from engine.session import Interview, OpenSession, Session, SessionStore
+    from engine.stages import RoundProgress
+    from wumpus_tui.factory import AppOptions
+    from wumpus_tui.messages import (
+        RoundAdvanced,
+        RoundCancelled,
+        RoundFailed,
+        RoundFinished,
+        RoundProgressed,
+    )
     from wumpus_tui.pipeline import RoundRunner
 
 # engine modules are imported inside the methods that use them, after the first frame
 # (DESIGN §2: the first frame must not wait for pydantic models, gymnasium or torch).
 
-MIN_WIDTH, MIN_HEIGHT = 60, 20
-"""Below this the layout cannot be read; 80x24 is the size it is designed for."""
 
-
-class WumpusApp(RoundWork, App[int]):
+class WumpusApp(App[int]):
     """Wumpus TUI: demonstrate, train, read the explanation, correct, repeat."""
 
     CSS_PATH = "app.tcss"
@@ -68,49 +65,38 @@ class WumpusApp(RoundWork, App[int]):
         Binding("f2,ctrl+t", "contrast_off_footer", "Contrast", show=False),
     ]
 
-    def __init__(
-        self, sessions_dir: Path | None, options: AppOptions | None = None, **fields: Any
-    ) -> None:
-        """`options` (or the same names as keywords, see `AppOptions`) set what tests inject."""
+    def __init__(self, sessions_dir: Path | None, options: AppOptions) -> None:
+        """`options` are what `make_app` was given (tests inject fakes through them)."""
         super().__init__()
-        options = dataclasses.replace(options or AppOptions(), **fields)
         self.options = options
-        self.sessions_dir = sessions_dir
-        self._store: SessionStore | None = options.store
+        self.workspace = Workspace(sessions_dir, store=options.store, clock=options.clock)
+        self.rounds = RoundWorker(self)
+        self.exits = Exits(self)
         self.explainer_settings = options.explainer_settings
         self.seed = options.seed
-        self.clock = options.clock or now_iso
-        self._round_runner = options.round_runner
+        self.clock = options.clock
         self.examples_dir = options.examples_dir
         self.settings_path = options.settings_path
         self.replay_autoplay = options.replay_autoplay
         self.ui_settings = UISettings.load(options.settings_path)
         self.first_frame_shown = False
-        self.current: OpenSession | None = None
-        self.latest_progress: tuple[ProgressInfo, tuple[float, ...]] | None = None
-        self._quitting = False
         self._size_class = "normal"
-        self._asking_to_quit = False
         self.farewell: str | None = None
         """Printed by `run_app` after a quit that saved: where the session stands."""
 
     @property
     def store(self) -> SessionStore:
         """The sessions folder (built on first use, after the first frame)."""
-        if self._store is None:
-            from engine.session import SessionStore
-
-            self._store = SessionStore(self.sessions_dir)
-        return self._store
+        return self.workspace.store
 
     @property
     def round_runner(self) -> RoundRunner:
         """The round pipeline (the engine's unless a test injected one)."""
-        if self._round_runner is None:
-            from wumpus_tui.pipeline import default_round_runner
+        if self.options.round_runner is not None:
+            return self.options.round_runner
+        from wumpus_tui.pipeline import default_round_runner
 
-            self._round_runner = default_round_runner
-        return self._round_runner
+        return default_round_runner
 
     # -- start-up ----------------------------------------------------------------------------
 
@@ -136,11 +122,10 @@ class WumpusApp(RoundWork, App[int]):
         self.first_frame_shown = True
         if self.options.on_ready is not None:
             self.options.on_ready(self)
-        refresh = getattr(self.screen_stack[0], "refresh_entries", None)
-        if refresh is not None:
-            refresh()
-        if self.options.warm_up:
-            self.warm_up()
+        if isinstance(home := self.screen_stack[0], ListsSessions):
+            home.refresh_entries()
+        if self.options.warm_up:  # the training stack loads while the user reads and plays
+            self.run_worker(warm_up, thread=True, exit_on_error=False, group="warm-up")
 
     def on_unmount(self) -> None:
         """Remove the SIGHUP handler (the loop outlives the app in tests)."""
@@ -155,27 +140,17 @@ class WumpusApp(RoundWork, App[int]):
         self.check_size(event.size.width, event.size.height)
 
     def check_size(self, width: int, height: int) -> None:
-        """Cover everything with a clear message while the terminal is below the minimum;
-        mark the App `-small` (below 80x24) or `-large` (from 110x36) for the stylesheet."""
-        from wumpus_tui.screens.too_small import TooSmallScreen
+        """Follow the terminal's size: the stylesheet's size class, the "too small" notice."""
+        from wumpus_tui.screens.too_small import follow_size, size_class
 
         size = size_class(width, height)
-        if self._size_class != size:
-            self._size_class = size
-            self.set_class(size == "small", "-small")
-            self.set_class(size == "large", "-large")
-            self.refresh_bindings()
-            for grid in self.query("WorldGrid"):
-                grid.refresh(layout=True)
+        changed, self._size_class = size != self._size_class, size
+        follow_size(self, changed, width, height)
 
-        small = width < MIN_WIDTH or height < MIN_HEIGHT
-        on_top = isinstance(self.screen, TooSmallScreen)
-        if small and not on_top:
-            self.push_screen(TooSmallScreen(MIN_WIDTH, MIN_HEIGHT))
-        elif small and on_top:
-            self.screen.show_size(width, height)
-        elif not small and on_top:
-            self.pop_screen()
+    @property
+    def size_class(self) -> str:
+        """'small' (below 80x24), 'normal' or 'large' (from 110x36): layouts follow it."""
+        return self._size_class
 
     # -- navigation --------------------------------------------------------------------------
 
@@ -194,9 +169,8 @@ class WumpusApp(RoundWork, App[int]):
         self.close_session()
         while len(self.screen_stack) > 1:
             self.pop_screen()
-        refresh = getattr(self.screen, "refresh_entries", None)
-        if refresh is not None:
-            refresh()
+        if isinstance(home := self.screen, ListsSessions):
+            home.refresh_entries()
 
     def show_error(self, title: str, message: str, details: str = "") -> None:
         """A friendly error dialog; closing it changes nothing."""
@@ -206,27 +180,29 @@ class WumpusApp(RoundWork, App[int]):
 
     def show_phase(self) -> None:
         """Show the screen the open session's status calls for (the resume rule)."""
+        from engine.session import session_status
         from wumpus_tui.screens import for_status
 
-        if self.current is None:
+        session = self.session
+        if session is None:
             self.go_home()
             return
-        session = self.current.session
-        from engine.session import session_status
-
         status = session_status(session)
-        if status.phase == "training" and not self.round_running:
-            self.goto(for_status(session, status))
-            self.start_round()
-            return
         self.goto(for_status(session, status))
+        if status.phase == "training" and not self.round_running:
+            self.start_round()
 
-    # -- sessions ----------------------------------------------------------------------------
+    # -- the open session --------------------------------------------------------------------
 
     @property
-    def session(self) -> Any:
+    def current(self) -> OpenSession | None:
+        """The open session's handle (its lock and file); None on the home screen."""
+        return self.workspace.current
+
+    @property
+    def session(self) -> Session | None:
         """The open session (None on the home screen)."""
-        return self.current.session if self.current is not None else None
+        return self.workspace.session
 
     def open_session(self, reference: str | Path) -> None:
         """Lock and load a session and go where it stands; errors are shown, not raised."""
@@ -234,7 +210,7 @@ class WumpusApp(RoundWork, App[int]):
 
         self.close_session()
         try:
-            self.current = self.store.open(reference)
+            self.workspace.open(reference)
         except SessionError as error:
             self.show_error("This session cannot be opened", str(error))
             return
@@ -246,9 +222,7 @@ class WumpusApp(RoundWork, App[int]):
 
         self.close_session()
         try:
-            self.current = self.store.create(name, **fields)
-            self.current.session.created_at = self.clock()
-            self.current.save()
+            self.workspace.create(name, **fields)
         except (SessionError, ValueError) as error:
             self.show_error("The session could not be created", str(error))
             return
@@ -256,67 +230,146 @@ class WumpusApp(RoundWork, App[int]):
 
     def open_example(self, path: Path) -> None:
         """Copy an example session into the sessions folder (a fresh id) and open the copy."""
-        from engine.session import SessionError, SessionStore, make_session_id
+        from engine.session import SessionError
 
         try:
-            # A store of its own: loading through ours would make it save back to the example.
-            example = SessionStore(path.parent).load(path)
-            name = self._copy_name(example.name)
-            copy = example.model_copy(update={"id": make_session_id(name), "name": name})
-            target = self.store.save(copy, path=self.store.path_for(copy.id))
+            target = self.workspace.copy_example(path)
         except (SessionError, OSError) as error:
             self.show_error("The example cannot be opened", str(error))
             return
         self.open_session(target.stem)
 
-    def _copy_name(self, name: str) -> str:
-        """`name (copy N)`: each copy of an example reads apart in the list of sessions."""
-        taken = {entry.name for entry in self.store.list() if entry.ok}
-        number = 1
-        while f"{name} (copy {number})" in taken:
-            number += 1
-        return f"{name} (copy {number})"
+    def replace_session(self, session: Session) -> None:
+        """Make `session` the open one without saving it (the next save writes it)."""
+        self.workspace.replace(session)
 
-    def try_save(self) -> str | None:
-        """Save the open session; the failure in words, or None once it is on disk."""
+    def try_save(self, session: Session | None = None) -> str | None:
+        """Save `session` (default: the open one); the failure in words, or None once saved.
+
+        A failed save leaves the open session as it was.
+        """
         if self.current is None:
             return None
         from engine.session import SessionError
 
         try:
-            self.current.save()
+            self.workspace.save(session)
         except (SessionError, OSError) as error:
             return str(error)
         return None
 
-    def save(self) -> bool:
-        """Save the open session; a failure is shown and reported as False."""
-        error = self.try_save()
+    def save(self, session: Session | None = None) -> bool:
+        """Save `session` (default: the open one); a failure is shown and reported as False."""
+        error = self.try_save(session)
         if error is not None:
             self.show_error("Your work could not be saved", error)
         return error is None
 
     def close_session(self) -> None:
-        """Release the open session's lock; a round worker's later saves are refused first."""
-        if self.current is not None:
-            self.refuse_round_saves()
-            self.current.close()
-            self.current = None
+        """Release the open session's lock; a running round is no longer listened to first."""
+        self.rounds.close()
+        self.workspace.close()
 
-    def record_demonstration(self, demonstration: Demonstration) -> None:
-        """Append a finished episode to the session and save at once."""
-        self.current.session.demonstrations = [*self.current.session.demonstrations, demonstration]
-        self.save()
+    def record_demonstration(self, demonstration: Demonstration) -> bool:
+        """Add a finished game to the session and save at once; False if the save failed.
 
-    def update_round(self, index: int, **fields: Any) -> None:
-        """Set fields of a round record (rating, choice, stages) and save."""
-        record = self.current.session.rounds[index]
-        for name, value in fields.items():
-            setattr(record, name, value)
-        self.current.session.rounds = list(self.current.session.rounds)  # re-validate
-        self.save()
+        The game stays in the open session even then: the next save (the quit's) writes it.
+        """
+        self.replace_session(self._open().with_demonstration(demonstration))
+        return self.save()
+
+    def update_round(self, index: int, **fields: Any) -> bool:
+        """Change fields of a round (rating, choice, stages done) and save; False if the save
+        failed (the change is kept for the next save, as for a game)."""
+        self.replace_session(self._open().with_round_changes(index, **fields))
+        return self.save()
+
+    def set_excluded(self, demonstration_id: str, excluded: bool) -> bool:
+        """Leave a game out of learning (or take that back); saved, else nothing changes."""
+        return self.save(self._open().with_excluded(demonstration_id, excluded))
+
+    def finish_interview(self, interview: Interview) -> bool:
+        """Store the closing interview's answers; saved, else nothing changes."""
+        return self.save(self._open().model_copy(update={"interview": interview}))
+
+    def _open(self) -> Session:
+        session = self.session
+        if session is None:
+            raise RuntimeError("no session is open")
+        return session
+
+    # -- the round ---------------------------------------------------------------------------
+
+    @property
+    def round_running(self) -> bool:
+        """True while the round pipeline runs in its worker."""
+        return self.rounds.running
+
+    @property
+    def latest_progress(self) -> tuple[RoundProgress, tuple[float, ...]] | None:
+        """The round's last progress event and its losses so far (None before the first)."""
+        return self.rounds.latest_progress
+
+    def start_round(self) -> None:
+        """Train the current round in the App's worker (it outlives the training screen)."""
+        from engine.session import session_status
+
+        current = self.current
+        if current is None or self.round_running:
+            return
+        index = session_status(current.session).round
+        self.rounds.start(current, index, self.round_runner, self.explainer_settings)
+
+    def cancel_round(self) -> None:
+        """Ask the worker to stop at its next check (every finished stage is saved)."""
+        self.rounds.cancel()
+
+    async def stop_round(self) -> None:
+        """Stop the round's thread (bounded) and save the newest session it produced."""
+        newest = await self.rounds.stop()
+        if newest is not None and newest is not self.session and self.current is not None:
+            self.replace_session(newest)  # its message may still be queued: saved by the quit
+
+    def on_round_progressed(self, message: RoundProgressed) -> None:
+        """Keep the latest progress and show it on the training screen."""
+        self.rounds.progressed(message)
+
+    def on_round_advanced(self, message: RoundAdvanced) -> None:
+        """A stage finished: save its session and make it the open one (the one writer)."""
+        self.rounds.advanced(message)
+
+    def on_round_finished(self, message: RoundFinished) -> None:
+        """Every stage is saved: show the results."""
+        self.rounds.finished(message)
+
+    def on_round_cancelled(self, message: RoundCancelled) -> None:
+        """Tell the training screen; everything finished so far is saved."""
+        self.rounds.cancelled(message)
+
+    def on_round_failed(self, message: RoundFailed) -> None:
+        """Explain the failure in plain words; the traceback goes to the log."""
+        self.rounds.failed(message)
+
+    def on_worker_state_changed(self, event: Worker.StateChanged) -> None:
+        """Refresh the footer's keys when the round worker starts or stops."""
+        started_or_ended = event.state != WorkerState.PENDING
+        # No screens are left while the app shuts down.
+        if event.worker.group == "round" and started_or_ended and self.screen_stack:
+            self.refresh_bindings()
 
     # -- actions -----------------------------------------------------------------------------
+
+    async def action_quit(self) -> None:
+        """Save and quit (q and ctrl+q); if the save fails, ask before quitting without it."""
+        await self.exits.quit()
+
+    def _on_hangup(self) -> None:
+        """SIGHUP (the SSH connection dropped): save and leave, on the event loop."""
+        self.call_later(self.exits.hang_up)
+
+    def action_interrupt(self) -> None:
+        """ctrl+c: ask whether to cancel the running work; otherwise do nothing."""
+        self.exits.interrupt()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Below 80 columns the Contrast key leaves the footer (it still works)."""
@@ -329,11 +382,6 @@ class WumpusApp(RoundWork, App[int]):
     def action_contrast_off_footer(self) -> None:
         """F2 where the footer has no room for it: the same switch."""
         self.action_toggle_contrast()
-
-    @property
-    def size_class(self) -> str:
-        """'small' (below 80x24), 'normal' or 'large' (from 110x36): layouts follow it."""
-        return self._size_class
 
     def action_help(self) -> None:
         """List every key of the current screen and the global ones."""
@@ -349,48 +397,3 @@ class WumpusApp(RoundWork, App[int]):
         self.ui_settings.save(self.settings_path)
         state = "on" if self.theme == HIGH_CONTRAST_THEME else "off"
         self.notify(f"High contrast {state} (F2 switches it back).", timeout=3)
-
-
-def make_app(
-    sessions_dir: Path | str | None,
-    explainer_settings: Any = None,
-    seed: int = 0,
-    clock: Callable[[], str] | None = None,
-    **options: Any,
-) -> WumpusApp:
-    """Build the app with its sessions folder, explainer, seed and clock (tests inject fakes).
-
-    `options` are the other fields of `AppOptions`. The settings file defaults to a hidden
-    file in the sessions folder (so a test's temporary folder isolates it too), or the user
-    config dir when no folder is given. `warm_up` imports the training stack in a thread once
-    the first frame is up, so that the one-off cost of loading torch (its libraries hold the
-    GIL for ~0.4 s) is paid on the home screen, not while a round trains.
-    """
-    folder = Path(sessions_dir).expanduser() if sessions_dir is not None else None
-    if options.get("settings_path") is None:
-        options["settings_path"] = default_settings_path(folder)
-    fields = AppOptions(explainer_settings=explainer_settings, seed=seed, clock=clock, **options)
-    return WumpusApp(folder, fields)
-
-
-def run_app(sessions_dir: Path | None, session: str | None, explainer_settings: Any) -> int:
-    """Run the TUI until the user quits; the CLI's entry point. Returns the exit code.
-
-    `session` is a `--session ID|PATH` the CLI has already checked; it is opened at once.
-    """
-    from engine.session import SessionStore
-
-    reference: Path | None = None
-    if session is not None:
-        reference = SessionStore(sessions_dir).resolve(session)
-    app = make_app(sessions_dir, explainer_settings, session=reference, handle_signals=True)
-    result = app.run()
-    # A crash (an exception the app could not handle) sets return_code 1 and returns None.
-    code = app.return_code or int(result or 0)
-    if code == 0 and app.farewell:
-        import shutil
-        import textwrap
-
-        width = max(40, min(shutil.get_terminal_size().columns, 100) - 1)
-        print("\n".join(textwrap.fill(line, width) for line in app.farewell.splitlines()))
-    return code

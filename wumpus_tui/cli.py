@@ -254,7 +254,7 @@ def run_tui(args: argparse.Namespace) -> int:
                     message=f"{error}. {SESSIONS_HINT}",
                 ) from error
     try:
-        from wumpus_tui.app import run_app
+        from wumpus_tui.factory import run_app
     except ImportError as error:
         raise RuntimeError(f"the terminal app cannot start ({error})") from error
     result = run_app(args.sessions_dir, args.session, explainer)

@@ -1,42 +1,47 @@
-"""The seam between the app and the engine's round pipeline (`engine.loop.run_round`).
+"""The seam between the app and the engine's round pipeline (`engine.loop.round_stages`).
 
-The App's worker calls a `RoundRunner`; the default one imports `engine.loop` (and with it
-torch) only when a round trains, so the first frame stays light. Tests and benchmarks inject
-a fake runner, or the real one with small settings, through `make_app(round_runner=...)`.
+A `RoundRunner` is an iterator of sessions: it yields a new `Session` after every finished
+stage and never writes a file, so the App alone saves (one writer). The default one imports
+`engine.loop` (and with it torch) only when a round trains, so the first frame stays light.
+Tests and benchmarks inject a fake runner, or the real one with small settings, through
+`make_app(round_runner=...)`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import os
-from collections.abc import Callable
-from typing import Any, Protocol
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any, Protocol
 
-from engine.session import Session
-from wumpus_tui.messages import ProgressInfo
+if TYPE_CHECKING:
+    from engine.explanation import ExplainerSettings
+    from engine.loop import RoundOptions
+    from engine.session import Session
+    from engine.stages import ProgressListener
 
-ProgressCallback = Callable[[ProgressInfo], None]
+PROGRESS_INTERVAL = 0.05
+"""Seconds between two progress events of a stage the app is shown (at most 20 a second);
+the engine's one throttle applies it (`RoundOptions.progress_interval`)."""
 
 
 class RoundRunner(Protocol):
     """Runs sample → train → evaluate → attribute → explain for the session's pending round.
 
-    Never mutates `session`: it hands a fresh snapshot to `save(snapshot)` after every
-    finished stage and returns the final one. Reports through `progress`, and raises
-    `engine.errors.Cancelled` once `should_stop()` is true. Runs in a worker thread: it must
-    not touch the UI.
+    Yields a new session after every finished stage and never mutates `session`. Reports
+    through `progress`, and raises `engine.errors.Cancelled` once `should_stop()` is true. Runs
+    in a worker thread: it must not touch the UI, nor write the session (the App does).
     """
 
     def __call__(
         self,
         session: Session,
         *,
-        explainer_settings: Any,
-        progress: ProgressCallback,
+        explainer_settings: ExplainerSettings | None,
+        progress: ProgressListener,
         should_stop: Callable[[], bool],
-        save: Callable[[Session], None],
-    ) -> Session:
-        """Run the round."""
+    ) -> Iterator[Session]:
+        """Run the round, one yielded session per finished stage."""
         ...
 
 
@@ -69,34 +74,26 @@ def round_sends_data_away(session: Session, settings: Any) -> bool:
     return bool(chosen.sends_data_away)
 
 
-def engine_round_runner(options: Any = None) -> RoundRunner:
-    """A runner on `engine.loop.run_round` with `RoundOptions` (None: the defaults)."""
+def engine_round_runner(options: RoundOptions | None = None) -> RoundRunner:
+    """A runner on `engine.loop.round_stages` with `RoundOptions` (None: the defaults, with
+    the app's `PROGRESS_INTERVAL`)."""
 
     def run(
         session: Session,
         *,
-        explainer_settings: Any,
-        progress: ProgressCallback,
+        explainer_settings: ExplainerSettings | None,
+        progress: ProgressListener,
         should_stop: Callable[[], bool],
-        save: Callable[[Session], None],
-    ) -> Session:
+    ) -> Iterator[Session]:
         from engine.explanation import make_explainer
-        from engine.loop import run_round
-
-        def relay(report: Any) -> None:
-            progress(
-                ProgressInfo(
-                    report.stage, report.fraction, report.message, report.loss, report.overall
-                )
-            )
+        from engine.loop import RoundOptions, round_stages
 
         explainer = make_explainer(session_explainer_settings(session, explainer_settings))
-        return run_round(
+        return round_stages(
             session,
-            save=save,
-            options=options,
+            options=options or RoundOptions(progress_interval=PROGRESS_INTERVAL),
             explainer=explainer,
-            progress=relay,
+            progress=progress,
             should_stop=should_stop,
         )
 

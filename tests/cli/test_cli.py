@@ -179,9 +179,9 @@ def test_sessions_lists_examples_and_names_a_corrupt_file(
 def fake_app(monkeypatch: pytest.MonkeyPatch) -> list[tuple]:
     """Replace the TUI with a recorder, so tests see whether (and how) it was started."""
     calls: list[tuple] = []
-    module = types.ModuleType("wumpus_tui.app")
+    module = types.ModuleType("wumpus_tui.factory")
     module.run_app = lambda *args: calls.append(args) or 0  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "wumpus_tui.app", module)
+    monkeypatch.setitem(sys.modules, "wumpus_tui.factory", module)
     return calls
 
 

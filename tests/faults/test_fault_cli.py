@@ -161,7 +161,7 @@ def test_unreadable_files_through_the_cli(
     def failing_app(*args: object, **kwargs: object) -> int:
         raise AssertionError("the app started on an unreadable file")
 
-    monkeypatch.setattr("wumpus_tui.app.run_app", failing_app)
+    monkeypatch.setattr("wumpus_tui.factory.run_app", failing_app)
     assert main(["--sessions-dir", str(folder), "--session", str(path)]) == 1
     assert main(["--sessions-dir", str(folder), "--session", path.stem]) == 1
     assert main(["--sessions-dir", str(folder), "sessions"]) == 0

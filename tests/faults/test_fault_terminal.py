@@ -154,7 +154,7 @@ async def test_sighup_and_ctrl_c_during_training(folder: Path) -> None:
 
 
 def test_the_default_round_runner_fits_the_pipeline(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Issue 7: the app's runner once called run_round with arguments it does not take."""
+    """Issue 7: the app's runner once called the pipeline with arguments it does not take."""
     import inspect
 
     from fault_helpers import sample_session
@@ -163,24 +163,22 @@ def test_the_default_round_runner_fits_the_pipeline(monkeypatch: pytest.MonkeyPa
     from tests.tui.fakes import fill_round
     from wumpus_tui.pipeline import default_round_runner
 
-    real = loop.run_round
-    saved: list[int] = []
+    real = loop.round_stages
 
     def checked(*args: object, **kwargs: object) -> object:
         inspect.signature(real).bind(*args, **kwargs)  # TypeError when the call does not fit
-        done = args[0].model_copy(deep=True)  # type: ignore[attr-defined]
-        fill_round(done, 0)
-        kwargs["save"](done)  # type: ignore[operator]  # as run_round does after each stage
-        return done  # run_round never mutates its argument
+        yield fill_round(args[0], 0)  # type: ignore[arg-type]  # a new session per stage
 
-    monkeypatch.setattr(loop, "run_round", checked)
+    monkeypatch.setattr(loop, "round_stages", checked)
     session = sample_session(demonstrations=15, rounds=0)
-    result = default_round_runner(
-        session,
-        explainer_settings=None,
-        progress=lambda info: None,
-        should_stop=lambda: False,
-        save=lambda snapshot: saved.append(len(snapshot.rounds)),
+    yielded = list(
+        default_round_runner(
+            session,
+            explainer_settings=None,
+            progress=lambda info: None,
+            should_stop=lambda: False,
+        )
     )
-    assert result.rounds and result.rounds[0].evaluation is not None  # the app gets it back
-    assert saved == [1]  # and what was saved holds the round
+    assert [len(s.rounds) for s in yielded] == [1]  # the app gets each stage's session
+    assert yielded[0].rounds[0].evaluation is not None
+    assert session.rounds == []  # the runner never mutates its argument

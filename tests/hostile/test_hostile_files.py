@@ -54,8 +54,7 @@ async def test_two_files_with_one_id_are_both_listed_and_each_opens(tmp_path: Pa
             await pilot.press("enter")
             await pilot.pause()
             assert app.current is not None and app.current.path == expected
-            app.current.session.name = f"edited via {expected.name}"
-            assert app.save()
+            assert app.save(app.session.model_copy(update={"name": f"edited via {expected.name}"}))
         assert json.loads(expected.read_text())["name"] == f"edited via {expected.name}"
     result = run_cli("sessions", "--sessions-dir", str(folder))
     assert result.returncode == 0 and backup.stem in result.stdout, result.stderr

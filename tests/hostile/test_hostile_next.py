@@ -81,21 +81,20 @@ async def test_a_model_name_with_markup_in_a_progress_message(tmp_path: Path) ->
 
     from textual.widgets import Static
 
+    from engine.stages import RoundProgress, Stage
     from tests.tui.conftest import build_app, wait_until
     from tests.tui.fakes import FIXED_TIME, add_demonstrations
-    from wumpus_tui.messages import ProgressInfo
     from wumpus_tui.screens.training import TrainingScreen
 
     store = SessionStore(tmp_path)
     session = store.new_session("Alice")
-    session.created_at = FIXED_TIME
-    add_demonstrations(session, 15, 0)
-    store.save(session)
+    session = session.model_copy(update={"created_at": FIXED_TIME})
+    store.save(add_demonstrations(session, 15, 0))
     gate = threading.Event()
     message = "Writing the explanation (openai, llama [/x] [link=evil])"
 
     def runner(session, *, progress, should_stop, **_):  # type: ignore[no-untyped-def]
-        progress(ProgressInfo("explain", 0.0, message))
+        progress(RoundProgress(Stage.EXPLAIN, 0.0, message))
         while not gate.wait(0.01) and not should_stop():
             pass
         from engine.errors import Cancelled

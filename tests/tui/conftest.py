@@ -7,8 +7,10 @@ from pathlib import Path
 import pytest
 
 from engine.session import Session, SessionStore, WorldSettings
+from engine.stages import Stage
 from tests.tui.fakes import FIXED_TIME, add_demonstrations, fill_round, fixed_clock
-from wumpus_tui.app import WumpusApp, make_app
+from wumpus_tui.app import WumpusApp
+from wumpus_tui.factory import make_app
 
 PATH_KEYS = ("down", "down", "right", "down", "right", "right")
 """The 6-step path to the goal in the deterministic world (the monster may still eat A)."""
@@ -51,24 +53,30 @@ def saved_session(
     """
     store = SessionStore(folder)
     session = store.new_session(name, world=WorldSettings(slip=slip))
-    session.created_at = FIXED_TIME
-    add_demonstrations(session, demonstrations or (15 if rounds else 0), 0)
+    session = session.model_copy(update={"created_at": FIXED_TIME})
+    session = add_demonstrations(session, demonstrations or (15 if rounds else 0), 0)
     for index in range(rounds):
         if index > 0:
-            add_demonstrations(session, 5, index, seed=index)
+            session = add_demonstrations(session, 5, index, seed=index)
         last = index == rounds - 1
         win = [0.52, 0.74, 0.9][index % 3]
-        fill_round(session, index, win=win, contradiction=contradiction and last)
+        session = fill_round(session, index, win=win, contradiction=contradiction and last)
         if index < rounds - 1:
             record = session.rounds[index]
-            record.rating = 4 + index
-            record.choice = "correct"
-            record.stages_done = [*record.stages_done, "reviewed", "rated"]
+            stages = [*record.stages_done, Stage.REVIEW, Stage.RATE]
+            session = with_round(session, rating=4 + index, choice="correct", stages_done=stages)
     if reviewed and session.rounds:
-        record = session.rounds[-1]
-        record.stages_done = [*record.stages_done, "reviewed"]
+        stages = [*session.rounds[-1].stages_done, Stage.REVIEW]
+        session = with_round(session, stages_done=stages)
     store.save(session)
     return session
+
+
+def with_round(session: Session, index: int = -1, **fields: object) -> Session:
+    """`session` with fields of round `index` (default: the last) changed."""
+    rounds = list(session.rounds)
+    rounds[index] = rounds[index].model_copy(update=fields)
+    return session.model_copy(update={"rounds": rounds})
 
 
 async def play_one(pilot: object, app: WumpusApp) -> None:

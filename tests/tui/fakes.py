@@ -2,7 +2,8 @@
 
 Why: snapshot and pilot tests must not train (seconds of torch per round, timing noise); the
 fake fills a round the way `engine.loop` does, with the exact optimal policy and fixed
-numbers, and honours `should_stop` and `save` like the real one.
+numbers, yields the new session like `engine.loop.round_stages`, and honours `should_stop`.
+Sessions are immutable: the builders here return new ones.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import random
 import threading
 import time
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from engine.attribution.types import FeatureSummary
@@ -28,7 +29,7 @@ from engine.loop.weights import demonstration_weights
 from engine.planning import optimal_policy
 from engine.session import RoundRecord, Session, Storage, session_status
 from engine.simulation import simulate_demonstrations
-from wumpus_tui.messages import ProgressInfo
+from engine.stages import STAGE_WEIGHT, RoundProgress, Stage
 
 FIXED_TIME = "2025-01-01T09:00:00+00:00"
 
@@ -135,8 +136,9 @@ def evaluation(win: float) -> EvaluationResult:
 
 def fill_round(
     session: Session, index: int, win: float = 0.52, contradiction: bool = False
-) -> None:
-    """Append (or complete) round `index` as the pipeline would, without training."""
+) -> Session:
+    """`session` with round `index` appended (or completed) as the pipeline would, without
+    training."""
     config = session.world.to_config()
     demos = session.demonstrations_of_round(index)
     ids = [d.id for d in demos]
@@ -161,18 +163,26 @@ def fill_round(
         explanation=explanation(session, index, win, ids + sampled, contradiction=contradiction),
         stages_done=["trained", "evaluated", "attributed", "explained"],
     )
-    session.rounds = [*session.rounds[:index], record]
+    return session.model_copy(update={"rounds": [*session.rounds[:index], record]})
 
 
-def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0) -> None:
-    """Append `n` simulated demonstrations for a round (ids continue the session's)."""
+def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0) -> Session:
+    """`session` with `n` simulated demonstrations for a round (ids continue the session's)."""
     config = session.world.to_config()
     first = len(session.demonstrations)
     demos: list[Demonstration] = simulate_demonstrations(
         config, "naive", n, seed, round=round_index, first_index=first
     )
     demos = [d.model_copy(update={"created_at": FIXED_TIME}) for d in demos]
-    session.demonstrations = [*session.demonstrations, *demos]
+    return session.model_copy(update={"demonstrations": [*session.demonstrations, *demos]})
+
+
+def train_progress(done: float, loss: float | None = None) -> RoundProgress:
+    """A training event whose overall share is `done` (the fake's bar moves by iterations,
+    the whole bar over its iterations, as the snapshots show it)."""
+    sample, train = STAGE_WEIGHT[Stage.SAMPLE], STAGE_WEIGHT[Stage.TRAIN]
+    fraction = min(max((done - sample) / train, 0.0), 1.0)
+    return RoundProgress(Stage.TRAIN, fraction, "Learning", loss)
 
 
 def fake_round_runner(
@@ -181,8 +191,8 @@ def fake_round_runner(
     gate: threading.Event | None = None,
     win: float = 0.52,
     hold_at: int | None = None,
-) -> Callable[..., None]:
-    """A round pipeline that reports `iterations` losses, then fills the round.
+) -> Callable[..., Iterator[Session]]:
+    """A round pipeline that reports `iterations` losses, then yields the filled round.
 
     `gate` (if given) holds the training stage until it is set, so tests can press keys
     while the worker is running; `hold_at` holds it at that iteration instead of the end.
@@ -192,31 +202,25 @@ def fake_round_runner(
         session: Session,
         *,
         explainer_settings: Any,
-        progress: Callable[[ProgressInfo], None],
+        progress: Callable[[RoundProgress], None],
         should_stop: Callable[[], bool],
-        save: Callable[[Session], None],
-    ) -> Session:
-        session = session.model_copy(deep=True)  # like the real pipeline: never mutate
+    ) -> Iterator[Session]:
         index = session_status(session).round
         for i in range(iterations):
             if should_stop():
                 raise Cancelled("cancelled")
-            if gate is not None and i + 1 == (hold_at or iterations):
-                time.sleep(0.06)  # past the worker's rate limit, so this report is shown
-            progress(ProgressInfo("train", (i + 1) / iterations, "Learning", 2.0 / (i + 1)))
+            progress(train_progress((i + 1) / iterations, 2.0 / (i + 1)))
             if delay:
                 time.sleep(delay)
             if gate is not None and i + 1 == (hold_at or iterations):
                 while not gate.wait(0.01):
                     if should_stop():
                         raise Cancelled("cancelled")
-        for stage in ("evaluate", "attribute", "explain"):
+        for stage in (Stage.EVALUATE, Stage.ATTRIBUTE, Stage.EXPLAIN):
             if should_stop():
                 raise Cancelled("cancelled")
-            progress(ProgressInfo(stage, 1.0, stage))
-        fill_round(session, index, win=win)
-        save(session)
-        return session
+            progress(RoundProgress(stage, 1.0, stage.name.lower()))
+        yield fill_round(session, index, win=win)  # never mutates `session`, like the engine
 
     return run
 

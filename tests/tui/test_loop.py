@@ -70,7 +70,8 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         for _ in range(3):
             await play_one(pilot, app)
         await pilot.press("space", "down")  # an unfinished game is not a demonstration
-        app.session.name = "Renamed before q"  # in memory only: just q's save writes it
+        # The App's session replaced in memory only: just q's save writes it.
+        app.replace_session(app.session.model_copy(update={"name": "Renamed before q"}))
         await pilot.press("f1", "ctrl+q")  # quit from the help above the game
     assert app.return_code == 0
     assert app.farewell == (
@@ -85,7 +86,7 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         assert isinstance(again.screen, DemonstrationScreen)
         heading = str(again.screen.query_one("#demo-heading").render())
         assert "Demonstration 4 of 15" in heading
-        again.session.name = "Renamed before ctrl+q"
+        again.replace_session(again.session.model_copy(update={"name": "Renamed before ctrl+q"}))
         await pilot.press("ctrl+q")  # ctrl+q saves and quits too
     assert again.return_code == 0
     assert only_session(sessions_dir).name == "Renamed before ctrl+q"
@@ -138,7 +139,8 @@ async def test_quit_while_training_saves(sessions_dir: Path) -> None:
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
         await wait_until(pilot, lambda: app.latest_progress is not None)
-        app.session.name = "Renamed while training"  # the worker has saved nothing yet
+        # The worker has yielded nothing yet; the App's own change is saved by q.
+        app.replace_session(app.session.model_copy(update={"name": "Renamed while training"}))
         await pilot.press("q")
     assert app.return_code == 0
     session = only_session(sessions_dir)

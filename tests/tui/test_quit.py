@@ -12,9 +12,9 @@ from pathlib import Path
 from typing import Any
 
 from engine.session import SessionLock, SessionLockedError, SessionStore, session_status
+from engine.stages import RoundProgress, Stage
 from tests.tui.conftest import build_app, saved_session, wait_until
 from tests.tui.fakes import FullDisk, fill_round
-from wumpus_tui.messages import ProgressInfo
 from wumpus_tui.screens.confirm import ConfirmScreen
 from wumpus_tui.screens.interview import InterviewScreen
 from wumpus_tui.screens.training import TrainingScreen
@@ -127,13 +127,12 @@ def slow_saver(seconds: float | threading.Event, record: dict[str, Any]) -> Call
     """A round pipeline whose one stage takes `seconds` (or lasts until the event is set)
     without checking `should_stop`.
 
-    It then saves the filled round and notes in `record` whether the session's lock was
-    still held by the app at that moment, and whether the save was let through.
+    It then yields the filled round (for the App to save) and notes in `record` whether the
+    session's lock was still held by the app at that moment.
     """
 
-    def run(session: Any, *, explainer_settings: Any, progress: Any, should_stop: Any, save: Any):
-        copy = session.model_copy(deep=True)
-        progress(ProgressInfo("train", 0.5, "Learning", 1.0))
+    def run(session: Any, *, explainer_settings: Any, progress: Any, should_stop: Any):
+        progress(RoundProgress(Stage.TRAIN, 0.5, "Learning", 1.0))
         record["started"].set()
         # The stage's time counts from the moment the test lets it go (just before q), so
         # a slow machine cannot finish the round before the test has pressed anything.
@@ -142,18 +141,17 @@ def slow_saver(seconds: float | threading.Event, record: dict[str, Any]) -> Call
             seconds.wait(30)
         else:
             time.sleep(seconds)
-        fill_round(copy, session_status(copy).round)
-        path = record["folder"] / f"{copy.id}.json"
+        filled = fill_round(session, session_status(session).round)
+        path = record["folder"] / f"{filled.id}.json"
         try:
             with SessionLock(path):
                 record["locked"] = False
         except SessionLockedError:
             record["locked"] = True
         try:
-            save(copy)
+            yield filled
         finally:
             record["finished"].set()
-        return copy
 
     return run
 

@@ -6,13 +6,12 @@ from pathlib import Path
 
 from rich.console import Console
 
-from tests.tui.conftest import saved_session
+from tests.tui.conftest import saved_session, with_round
 from wumpus_tui.widgets.round_history import history_table
 
 
 def test_the_table_has_a_timed_out_column_and_fits_39_columns(sessions_dir: Path) -> None:
-    session = saved_session(sessions_dir, rounds=3)
-    session.rounds[1].rating = 7
+    session = with_round(saved_session(sessions_dir, rounds=3), 1, rating=7)
     console = Console(width=39, record=True, color_system=None)
     console.print(history_table(session.rounds))
     lines = console.export_text().splitlines()

@@ -97,7 +97,8 @@ def _training_app(sessions_dir: Path):
 async def _until_held(pilot) -> None:
     await pilot.press("enter")  # resume: all 15 games given, so training starts
     await wait_until(pilot, lambda: (pilot.app.latest_progress or [None])[0] is not None)
-    await wait_until(pilot, lambda: pilot.app.latest_progress[0].fraction >= 0.6)
+    # Iteration 12 of 20: the bar at 60% of the round (the 11th is at 55%).
+    await wait_until(pilot, lambda: pilot.app.latest_progress[0].overall >= 0.595)
     await pilot.pause()
 
 
@@ -197,7 +198,8 @@ def test_error_screen(snap_compare, sessions_dir: Path, monkeypatch) -> None:
         await wait_until(pilot, lambda: pilot.app.latest_progress is not None)
         error = RuntimeError("the reward network diverged (loss is NaN)")
         details = "Traceback (most recent call last):\n  ...\nRuntimeError: diverged"
-        pilot.app.post_message(RoundFailed(0, error, details))  # as the worker would
+        run = pilot.app.rounds.run  # the run the App listens to
+        pilot.app.post_message(RoundFailed(run, error, details))  # as the worker would
         await pilot.pause()
 
     assert snap_compare(app, run_before=fail)

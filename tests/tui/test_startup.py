@@ -18,7 +18,7 @@ REPO = Path(__file__).resolve().parents[2]
 FIRST_FRAME = textwrap.dedent(
     """
     import sys
-    from wumpus_tui.app import make_app, EXAMPLES_DIR
+    from wumpus_tui.factory import make_app, EXAMPLES_DIR
 
     def ready(app):
         heavy = [name for name in ("torch", "shap", "google.genai", "openai", "matplotlib")
@@ -33,10 +33,10 @@ FIRST_FRAME = textwrap.dedent(
 HANGUP = textwrap.dedent(
     """
     import sys
-    from wumpus_tui.app import make_app
+    from wumpus_tui.factory import make_app
 
     def ready(app):
-        app.session.name = "changed before the hangup"
+        app.replace_session(app.session.model_copy(update={"name": "changed before the hangup"}))
         print("READY", flush=True)
 
     app = make_app(sys.argv[1], examples_dir=None, session=sys.argv[2], handle_signals=True,

@@ -24,9 +24,8 @@ def ready_to_train(folder: Path, explainer: str, condition: str = "explained") -
     """Save a session with all 15 demonstrations given, so opening it trains round 0."""
     store = SessionStore(folder)
     session = store.new_session("Alice", explainer=explainer, condition=condition)
-    session.created_at = FIXED_TIME
-    add_demonstrations(session, 15, 0)
-    store.save(session)
+    session = session.model_copy(update={"created_at": FIXED_TIME})
+    store.save(add_demonstrations(session, 15, 0))
 
 
 async def notice_shown(folder: Path, environment: dict[str, str]) -> bool:
@@ -100,7 +99,7 @@ async def test_the_bar_shows_the_whole_round_not_each_stage(sessions_dir: Path) 
     """The bar must not restart at every stage: it follows the round's overall share."""
     from textual.widgets import ProgressBar
 
-    from wumpus_tui.messages import ProgressInfo
+    from engine.stages import RoundProgress, Stage
 
     ready_to_train(sessions_dir, "offline")
     gate = threading.Event()
@@ -109,10 +108,14 @@ async def test_the_bar_shows_the_whole_round_not_each_stage(sessions_dir: Path) 
         await pilot.press("enter")
         screen = app.screen
         assert isinstance(screen, TrainingScreen)
-        screen.show_progress(ProgressInfo("evaluate", 0.0, "Testing", None, 0.7), [])
-        assert screen.query_one(ProgressBar).progress == pytest.approx(0.7)
-        screen.show_progress(ProgressInfo("train", 0.5, "Learning"), [])  # no overall known
-        assert screen.query_one(ProgressBar).progress == pytest.approx(0.5)
+        evaluating = RoundProgress(Stage.EVALUATE, 0.0, "Testing")
+        screen.show_progress(evaluating, [])
+        assert screen.query_one(ProgressBar).progress == pytest.approx(evaluating.overall)
+        assert evaluating.overall == pytest.approx(0.8)  # sampling and training are done
+        training = RoundProgress(Stage.TRAIN, 0.5, "Learning")
+        screen.show_progress(training, [])  # half the stage, not half the bar
+        assert screen.query_one(ProgressBar).progress == pytest.approx(training.overall)
+        assert training.overall != pytest.approx(0.5)
     gate.set()
 
 

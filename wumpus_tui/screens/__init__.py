@@ -1,13 +1,51 @@
-"""The app's screens, one file each, and the rule that picks one for a session's status."""
+"""The app's screens, one file each, the rule that picks one for a session's status, and the
+small roles through which the App calls a screen (instead of asking `hasattr`)."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 from textual.screen import Screen
 
 if TYPE_CHECKING:
     from engine.session import Session, SessionStatus
+    from engine.stages import RoundProgress
+
+
+@runtime_checkable
+class FollowsRound(Protocol):
+    """A screen that shows the running round (the training screen)."""
+
+    def show_progress(self, info: RoundProgress, losses: Sequence[float]) -> None:
+        """Draw one progress event and the losses so far."""
+        ...
+
+    def show_cancelled(self, failed: bool = False) -> None:
+        """The round stopped: cancelled, or with an error."""
+        ...
+
+    def show_stopping(self) -> None:
+        """A cancel was asked for: the round stops at its next check."""
+        ...
+
+
+@runtime_checkable
+class HoldsTypedWork(Protocol):
+    """A screen holding typed work not yet in the session (the interview's answers)."""
+
+    def with_typed_work(self, session: Session) -> Session:
+        """`session` with what is typed on the screen (taken in before a quit's save)."""
+        ...
+
+
+@runtime_checkable
+class ListsSessions(Protocol):
+    """A screen listing the session files (home)."""
+
+    def refresh_entries(self) -> None:
+        """Read the folders again."""
+        ...
 
 
 def for_status(session: Session, status: SessionStatus) -> Screen:

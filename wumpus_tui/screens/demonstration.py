@@ -15,12 +15,12 @@ from typing import TYPE_CHECKING, ClassVar
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical
-from textual.screen import Screen
 from textual.widgets import Footer, Static
 
 from engine.session import session_status
 from wumpus_tui.episode import YOUR_OUTCOME_WORDS, LiveEpisode, episode_seed
 from wumpus_tui.reminders import reminder_text
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.world_grid import WorldGrid
 
 if TYPE_CHECKING:
@@ -44,7 +44,7 @@ def limit_text(max_steps: int) -> str:
     return f"A game ends after {max_steps} steps."
 
 
-class DemonstrationScreen(Screen[None]):
+class DemonstrationScreen(WumpusScreen[None]):
     """Demonstration k of n: arrows, WASD or hjkl move; r starts the episode again."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -95,14 +95,14 @@ class DemonstrationScreen(Screen[None]):
         if not self.game_over or self.last_demo_id is None:
             return None
         try:
-            return self.app.session.demonstration(self.last_demo_id)
+            return self.session.demonstration(self.last_demo_id)
         except KeyError:
             return None
 
     def _new_episode(self) -> LiveEpisode:
         """A fresh episode, seeded by the session and how many came before it."""
-        app = self.app
-        session = app.session
+        app = self.wumpus
+        session = self.session
         seed = episode_seed(app.seed, session.loop.seed, len(session.demonstrations), self.attempt)
         return LiveEpisode.start(session.world.to_config(), seed)
 
@@ -125,7 +125,7 @@ class DemonstrationScreen(Screen[None]):
 
     def _reminder(self) -> str:
         """In a corrective round of an `explained` session: what the last round asked for."""
-        session = self.app.session
+        session = self.session
         index = session_status(session).round - 1
         if session.condition != "explained" or not 0 <= index < len(session.rounds):
             return ""
@@ -133,11 +133,11 @@ class DemonstrationScreen(Screen[None]):
         return reminder_text(index, explanation.recommendations) if explanation else ""
 
     def _goal_text(self) -> str:
-        slip = self.app.session.world.slip
+        slip = self.session.world.slip
         text = (
             "Guide A to G without falling into a hole or meeting the monster. "
             "To wait a turn, walk into the edge of the map.\n"
-            f"{SCORING} {limit_text(self.app.session.world.max_steps)}"
+            f"{SCORING} {limit_text(self.session.world.max_steps)}"
         )
         if slip > 0:
             text += f"\nThe ice is slippery: about {slip:.0%} of moves go a random way."
@@ -151,7 +151,7 @@ class DemonstrationScreen(Screen[None]):
 
     def _resumed_outcome(self) -> str:
         """On a resume, the session's last game (not "—" when games were played)."""
-        session = self.app.session
+        session = self.session
         if not session.demonstrations:
             return "—"
         demo = session.demonstrations[-1]
@@ -168,7 +168,7 @@ class DemonstrationScreen(Screen[None]):
     def on_screen_resume(self) -> None:
         """Back from the games list: an exclusion may have changed what the round needs."""
         if self.game_over:
-            after = session_status(self.app.session)
+            after = session_status(self.session)
             self.round_complete = after.phase not in ("demonstrating", "correcting")
             self._show_counts()
             self._show_last()
@@ -183,7 +183,7 @@ class DemonstrationScreen(Screen[None]):
         )
         if steps_only:
             return
-        status = session_status(self.app.session)
+        status = session_status(self.session)
         given, needed = status.demonstrations_given, status.demonstrations_needed
         kind = "Demonstration" if status.round == 0 else "Corrective demonstration"
         # While a finished board is on screen the heading still names that game.
@@ -195,7 +195,7 @@ class DemonstrationScreen(Screen[None]):
         self.query_one("#demo-heading", Static).update(heading)
         self.query_one("#demo-last", Static).update(f"Last game: {self.last_outcome}")
         self.query_one("#demo-needs-win").display = status.needs_a_win
-        self.set_class(bool(self.app.session.demonstrations), "-played")
+        self.set_class(bool(self.session.demonstrations), "-played")
 
     def on_world_grid_moved(self, message: WorldGrid.Moved) -> None:
         """One step; when the episode ends, save it and start the next (or train)."""
@@ -211,13 +211,14 @@ class DemonstrationScreen(Screen[None]):
             grid.state = self.episode.state
             self._show_counts(steps_only=True)
             return
-        app = self.app
-        session = app.session
+        app = self.wumpus
+        session = self.session
         status = session_status(session)
         demo = self.episode.to_demonstration(
             session.next_demonstration_id(), status.round, app.clock
         )
-        app.record_demonstration(demo)
+        app.record_demonstration(demo)  # kept even if the save failed (the error is shown)
+        session = self.session
         self.last_demo_id = demo.id
         self.last_outcome = f"{session.game_label(demo.id)}, {self._outcome_words(demo)}. Saved."
         after = session_status(session)
@@ -248,7 +249,7 @@ class DemonstrationScreen(Screen[None]):
     def action_train(self) -> None:
         """After the round's last game: on to training (the game is already saved)."""
         if self.round_complete:
-            self.app.show_phase()
+            self.wumpus.show_phase()
 
     def action_next_game(self) -> None:
         """Leave the finished board and start the next game."""
@@ -263,16 +264,12 @@ class DemonstrationScreen(Screen[None]):
 
     def _set_excluded(self, excluded: bool) -> None:
         """Leave the finished game out of learning, or take that back; saved at once."""
-        from wumpus_tui.games import set_excluded
-
         demo = self._last_demo()
         if demo is None:
             return
-        set_excluded(self.app.session, demo.id, excluded)
-        if not self.app.save():
-            set_excluded(self.app.session, demo.id, not excluded)  # not on disk: undo here too
-            return
-        after = session_status(self.app.session)
+        if not self.wumpus.set_excluded(demo.id, excluded):
+            return  # not on disk, so nothing changed (the error is on screen)
+        after = session_status(self.session)
         self.round_complete = after.phase not in ("demonstrating", "correcting")
         self._show_counts()
         self._show_last()
@@ -290,16 +287,16 @@ class DemonstrationScreen(Screen[None]):
         """The list of the session's games (leave games out, or take them back)."""
         from wumpus_tui.screens.games import GamesScreen
 
-        self.app.push_screen(GamesScreen())
+        self.wumpus.push_screen(GamesScreen())
 
     def action_leave(self) -> None:
         """Esc: back to the home screen, always after asking (over SSH an arrow key can
         arrive as Esc plus bytes; a second Esc answers no)."""
-        self._ask_then(self.app.go_home, "Leave for the home screen?", "Leave", always=True)
+        self._ask_then(self.wumpus.go_home, "Leave for the home screen?", "Leave", always=True)
 
     async def action_quit_game(self) -> None:
         """q: save and quit; during a game, only after asking."""
-        self._ask_then(lambda: self.app.call_later(self.app.action_quit), "Quit now?", "Quit")
+        self._ask_then(lambda: self.wumpus.call_later(self.wumpus.action_quit), "Quit now?", "Quit")
 
     def _ask_then(
         self, then: Callable[[], object], title: str, yes: str, *, always: bool = False
@@ -319,7 +316,7 @@ class DemonstrationScreen(Screen[None]):
             if self.in_a_game
             else "Every finished game is saved; you can come back to this session later."
         )
-        self.app.push_screen(ConfirmScreen(title, message, yes=yes, no="Keep playing"), answered)
+        self.wumpus.push_screen(ConfirmScreen(title, message, yes=yes, no="Keep playing"), answered)
 
     def action_restart(self) -> None:
         """Throw the unfinished game away and start it again (finished games are kept)."""

@@ -11,11 +11,11 @@ from typing import ClassVar
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Vertical
-from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets.option_list import Option
 
-from wumpus_tui.games import GameRow, game_rows, set_excluded, toggle_note
+from wumpus_tui.games import GameRow, game_rows, toggle_note
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.marked_list import MarkedOptionList
 
 INTRO = (
@@ -25,7 +25,7 @@ INTRO = (
 )
 
 
-class GamesScreen(Screen[None]):
+class GamesScreen(WumpusScreen[None]):
     """The session's games, one a line; x or Enter leaves one out or takes it back."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -51,7 +51,7 @@ class GamesScreen(Screen[None]):
 
     def rows(self) -> list[GameRow]:
         """The rows as they stand in the session now."""
-        return game_rows(self.app.session)
+        return game_rows(self.session)
 
     def _fill(self) -> None:
         games = self.query_one("#games-list", MarkedOptionList)
@@ -75,16 +75,13 @@ class GamesScreen(Screen[None]):
         option = games.highlighted_option
         if option is None or option.id is None:
             return
-        session = self.app.session
-        demo = session.demonstration(option.id)
-        set_excluded(session, demo.id, not demo.excluded)
-        if not self.app.save():
-            set_excluded(session, demo.id, demo.excluded)  # not on disk: undo on screen too
-            return
+        demo = self.session.demonstration(option.id)
+        if not self.wumpus.set_excluded(demo.id, not demo.excluded):
+            return  # not on disk, so nothing changed (the error is on screen)
         row = next(row for row in self.rows() if row.demo_id == demo.id)
         games.set_prompt(games.get_option_index(demo.id), row.text())
-        self.query_one("#games-note", Static).update(toggle_note(session, row))
+        self.query_one("#games-note", Static).update(toggle_note(self.session, row))
 
     def action_back(self) -> None:
         """Back to the screen this list was opened from."""
-        self.app.pop_screen()
+        self.wumpus.pop_screen()

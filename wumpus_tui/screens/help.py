@@ -14,6 +14,8 @@ from textual.containers import Vertical, VerticalScroll
 from textual.screen import ModalScreen, Screen
 from textual.widgets import Footer, Static
 
+from wumpus_tui.screens.base import wumpus_app
+
 KEY_NAMES = {
     "left": "←",
     "right": "→",
@@ -156,7 +158,7 @@ class HelpScreen(ModalScreen[None]):
                     classes="help-note",
                 )
                 yield Static("The game", classes="help-section")
-                session = getattr(self.app, "session", None)
+                session = wumpus_app(self).session
                 steps = session.world.max_steps if session is not None else 100
                 yield Static(rules_text(steps), id="help-rules", markup=False)
                 yield Static("Reading the results", classes="help-section")

@@ -9,11 +9,11 @@ from typing import TYPE_CHECKING, ClassVar
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Vertical
-from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets.option_list import Option
 
 from wumpus_tui.plain import plain_line
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.marked_list import MarkedOptionList
 
 if TYPE_CHECKING:
@@ -58,7 +58,7 @@ def duplicated_ids(entries: list[SessionEntry]) -> set[str]:
     return {session_id for session_id, count in counts.items() if count > 1}
 
 
-class HomeScreen(Screen[None]):
+class HomeScreen(WumpusScreen[None]):
     """The first screen: n for a new session, Enter on a session to resume it."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -85,7 +85,7 @@ class HomeScreen(Screen[None]):
         The first fill waits for the App's first frame (`App.on_ready`): reading the session
         files needs the engine's models, which the first frame must not wait for.
         """
-        if self.app.first_frame_shown:
+        if self.wumpus.first_frame_shown:
             self.refresh_entries()
 
     def refresh_entries(self) -> None:
@@ -130,7 +130,7 @@ class HomeScreen(Screen[None]):
         from engine.session import SessionError
 
         try:
-            store = self.app.store
+            store = self.wumpus.store
             return (store.list() if store.folder.is_dir() else []), None
         except (SessionError, OSError, ValueError) as error:
             reason = error.strerror if isinstance(error, OSError) and error.strerror else error
@@ -138,7 +138,7 @@ class HomeScreen(Screen[None]):
 
     def example_entries(self) -> list[SessionEntry]:
         """The example sessions shipped in the repository's `sessions/` folder."""
-        folder: Path | None = self.app.examples_dir
+        folder = self.wumpus.examples_dir
         if folder is None or not folder.is_dir():
             return []
         from engine.session import SessionStore
@@ -156,11 +156,11 @@ class HomeScreen(Screen[None]):
             return
         kind, _, value = option_id.partition(":")
         if kind == "s":
-            self.app.open_session(value)
+            self.wumpus.open_session(value)
         elif kind == "p":
-            self.app.open_session(Path(value))
+            self.wumpus.open_session(Path(value))
         elif kind == "x":
-            self.app.open_example(Path(value))
+            self.wumpus.open_example(Path(value))
 
     def action_open(self) -> None:
         """Open the highlighted entry of the focused list."""

@@ -1,6 +1,6 @@
 """`InterviewScreen`: the paper's six closing questions; the answers are saved in the session.
 
-Answers typed but not yet saved are taken in by a quit or SIGHUP (`collect_into_session`) as
+Answers typed but not yet saved are taken in by a quit or SIGHUP (`with_typed_work`) as
 an interview without `completed_at`, so the session resumes here with them filled in.
 """
 
@@ -12,14 +12,14 @@ from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import VerticalScroll
-from textual.screen import Screen
 from textual.widgets import Footer, Input, Static
 
-from engine.session import INTERVIEW_QUESTIONS, Interview
+from engine.session import INTERVIEW_QUESTIONS, Interview, Session
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.field_label import FieldLabel, mark_focused
 
 
-class InterviewScreen(Screen[None]):
+class InterviewScreen(WumpusScreen[None]):
     """One line per answer; Enter goes to the next question, and after the last one saves."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -56,7 +56,7 @@ class InterviewScreen(Screen[None]):
 
     def on_mount(self) -> None:
         """Fill in answers saved by an earlier quit; start in the first answer field."""
-        interview = self.app.session.interview if self.app.session is not None else None
+        interview = self.wumpus.session.interview if self.wumpus.session is not None else None
         if interview is not None:
             for key, value in interview.answers.items():
                 self.query_one(f"#answer-{key}", Input).value = value
@@ -75,16 +75,18 @@ class InterviewScreen(Screen[None]):
                 answers[key] = value
         return answers
 
-    def collect_into_session(self) -> None:
-        """Keep the typed answers as an unfinished interview (called before a quit's save)."""
-        session = self.app.session
-        if session is None or not self.is_mounted:
-            return
+    def with_typed_work(self, session: Session) -> Session:
+        """`session` with the typed answers as an unfinished interview (taken in before a
+        quit's save); unchanged once the interview is finished or nothing was typed."""
+        if not self.is_mounted:
+            return session
         if session.interview is not None and session.interview.completed_at is not None:
-            return
+            return session
         answers = self.answers()
-        if answers or session.interview is not None:
-            session.interview = Interview(answers=answers, completed_at=None)
+        if not answers and session.interview is None:
+            return session
+        unfinished = Interview(answers=answers, completed_at=None)
+        return session.model_copy(update={"interview": unfinished})
 
     def action_next_question(self) -> None:
         """Next question at once (focus moves before the next key is routed), or save after
@@ -105,11 +107,9 @@ class InterviewScreen(Screen[None]):
 
     def action_save_answers(self) -> None:
         """Store the answers in the session, save, and show the final results."""
-        app = self.app
-        before = app.session.interview
-        app.session.interview = Interview(answers=self.answers(), completed_at=app.clock())
-        if not app.save():  # the error is on screen; stay here with every answer typed
-            app.session.interview = before
+        app = self.wumpus
+        interview = Interview(answers=self.answers(), completed_at=app.clock())
+        if not app.finish_interview(interview):  # the error is on screen; stay, answers kept
             return
         app.show_phase()
         # A message that stays until read (issue 13): a toast may go by unseen, and the

@@ -8,10 +8,10 @@ from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Vertical
-from textual.screen import Screen
 from textual.widgets import Footer, Input, RadioSet, Static
 
 from engine.session import WorldSettings
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.choice_button import ChoiceButton
 from wumpus_tui.widgets.field_label import FieldLabel, mark_focused
 
@@ -28,7 +28,7 @@ EXPLAINERS = (
 DEFAULT_NAME = "My session"
 
 
-class NewSessionScreen(Screen[None]):
+class NewSessionScreen(WumpusScreen[None]):
     """The form; Escape goes back (nothing has been created yet)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -38,7 +38,8 @@ class NewSessionScreen(Screen[None]):
 
     def compose(self) -> ComposeResult:
         """Name, world, explainer, and a line saying that Enter starts."""
-        chosen = getattr(self.app.explainer_settings, "explainer", "offline")
+        settings = self.wumpus.explainer_settings
+        chosen = settings.explainer if settings is not None else "offline"
         with Vertical(id="new-session"):
             yield Static("New session", classes="title")
             yield FieldLabel("Name (optional)", "name", classes="section")
@@ -69,8 +70,8 @@ class NewSessionScreen(Screen[None]):
         explainer_index = self.query_one("#explainer", RadioSet).pressed_index
         slip = WORLDS[max(world_index, 0)][1]
         explainer = EXPLAINERS[max(explainer_index, 0)][1]
-        self.app.create_session(name, world=WorldSettings(slip=slip), explainer=explainer)
+        self.wumpus.create_session(name, world=WorldSettings(slip=slip), explainer=explainer)
 
     def action_back(self) -> None:
         """Back to the home screen."""
-        self.app.pop_screen()
+        self.wumpus.pop_screen()

@@ -13,12 +13,12 @@ import numpy as np
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical
-from textual.screen import Screen
 from textual.timer import Timer
 from textual.widgets import Footer, Static
 
 from engine.simulation import play_episode
 from wumpus_tui.episode import OUTCOME_WORDS, GridState, replay_frames
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.world_grid import WorldGrid
 
 SPEEDS = (1.0, 2.0, 4.0, 8.0, 16.0)
@@ -27,7 +27,7 @@ LEGEND = "A agent  M monster  H hole  G goal  S start\n+ monster's path  · ice 
 """The grid's letters (two lines of at most 44 columns: the panel's width at 80x24)."""
 
 
-class ReplayScreen(Screen[None]):
+class ReplayScreen(WumpusScreen[None]):
     """Watch the agent; Escape goes back to the results (nothing is lost)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -50,8 +50,9 @@ class ReplayScreen(Screen[None]):
     def __init__(self, round_index: int) -> None:
         super().__init__()
         self.round_index = round_index
-        app = self.app
+        app = self.wumpus
         session = app.session
+        assert session is not None  # watched from a round's results
         self.config = session.world.to_config()
         self.policy = np.asarray(session.rounds[round_index].policy, dtype=np.int64)
         self.rng = np.random.default_rng([app.seed, session.loop.seed, round_index, 7])
@@ -62,7 +63,7 @@ class ReplayScreen(Screen[None]):
         self.outcome = ""
         remembered = app.ui_settings.replay_speed
         self.speed_index = min(range(len(SPEEDS)), key=lambda i: abs(SPEEDS[i] - remembered))
-        self.paused = not getattr(app, "replay_autoplay", True)
+        self.paused = not app.replay_autoplay
         self.timer: Timer | None = None
 
     def compose(self) -> ComposeResult:
@@ -161,9 +162,9 @@ class ReplayScreen(Screen[None]):
     def _set_speed(self, index: int) -> None:
         """Change the speed and remember it for the next time (a preference of the person)."""
         self.speed_index = index
-        settings = self.app.ui_settings
+        settings = self.wumpus.ui_settings
         settings.replay_speed = SPEEDS[index]
-        settings.save(self.app.settings_path)
+        settings.save(self.wumpus.settings_path)
         self._restart_timer()
         self._draw()
 
@@ -173,4 +174,4 @@ class ReplayScreen(Screen[None]):
 
     def action_back(self) -> None:
         """Back to the results."""
-        self.app.pop_screen()
+        self.wumpus.pop_screen()

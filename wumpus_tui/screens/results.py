@@ -11,11 +11,12 @@ from typing import ClassVar
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, VerticalScroll
-from textual.screen import Screen
 from textual.widgets import Footer, Markdown, Static
 
 from engine.session import RoundRecord
+from engine.stages import Stage
 from wumpus_tui.games import learned_from_line
+from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.round_history import RoundHistory
 from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, ShapChart
 from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
@@ -86,7 +87,7 @@ def author_line(record: RoundRecord) -> str:
     return line
 
 
-class ResultsScreen(Screen[None]):
+class ResultsScreen(WumpusScreen[None]):
     """Results of one round; keys w watch, c correct, f finish (b home once finished)."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -115,12 +116,12 @@ class ResultsScreen(Screen[None]):
     @property
     def record(self) -> RoundRecord:
         """This screen's round."""
-        return self.app.session.rounds[self.round_index]
+        return self.session.rounds[self.round_index]
 
     def compose(self) -> ComposeResult:
         """Heading and metrics; explanation on the left; checks, chart and history right."""
         record = self.record
-        condition = self.app.session.condition
+        condition = self.session.condition
         ev = record.evaluation
         wins = f": the agent won {ev.win_rate:.0%} of its games" if ev else ""
         yield Static(f"Round {self.round_index} results{wins}", classes="heading")
@@ -161,8 +162,8 @@ class ResultsScreen(Screen[None]):
                     yield ShapChart(record.shap, id="shap")
                     yield Static(CHART_LEGEND, classes="chart-note", markup=False)
                 yield Static("Rounds so far", classes="section")
-                yield RoundHistory(self.app.session.rounds[: self.round_index + 1], id="history")
-                learned = learned_from_line(self.app.session, record)
+                yield RoundHistory(self.session.rounds[: self.round_index + 1], id="history")
+                learned = learned_from_line(self.session, record)
                 if learned:
                     yield Static(learned, id="learned-from", markup=False)
         yield Footer(compact=True)
@@ -171,8 +172,10 @@ class ResultsScreen(Screen[None]):
         """Record that the results were seen (a resume then asks for the rating)."""
         self.query_one("#explanation-box").focus()
         record = self.record
-        if not self.finished and "reviewed" not in record.stages_done:
-            self.app.update_round(self.round_index, stages_done=[*record.stages_done, "reviewed"])
+        if not self.finished and Stage.REVIEW not in record.stages_done:
+            self.wumpus.update_round(
+                self.round_index, stages_done=[*record.stages_done, Stage.REVIEW]
+            )
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Correct and finish while the session goes on; home once it is finished."""
@@ -188,7 +191,7 @@ class ResultsScreen(Screen[None]):
         """Watch the learned policy play."""
         from wumpus_tui.screens.replay import ReplayScreen
 
-        self.app.push_screen(ReplayScreen(self.round_index))
+        self.wumpus.push_screen(ReplayScreen(self.round_index))
 
     def _rate_then(self, choice: str) -> None:
         from wumpus_tui.screens.rating import RatingScreen
@@ -198,14 +201,14 @@ class ResultsScreen(Screen[None]):
                 return  # Escape: nothing changes
             record = self.record
             stages = [*record.stages_done]
-            if "rated" not in stages:
-                stages.append("rated")
-            self.app.update_round(
+            if Stage.RATE not in stages:
+                stages.append(Stage.RATE)
+            self.wumpus.update_round(
                 self.round_index, rating=rating, choice=choice, stages_done=stages
             )
-            self.app.show_phase()
+            self.wumpus.show_phase()
 
-        self.app.push_screen(RatingScreen(self.round_index, choice), rated)
+        self.wumpus.push_screen(RatingScreen(self.round_index, choice), rated)
 
     def action_correct(self) -> None:
         """Rate the agent, then give corrective demonstrations."""
@@ -226,8 +229,8 @@ class ResultsScreen(Screen[None]):
         """The list of the session's games (leave games out of later rounds)."""
         from wumpus_tui.screens.games import GamesScreen
 
-        self.app.push_screen(GamesScreen())
+        self.wumpus.push_screen(GamesScreen())
 
     def action_home(self) -> None:
         """Back to the home screen (everything is saved)."""
-        self.app.go_home()
+        self.wumpus.go_home()

@@ -14,44 +14,27 @@ from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Vertical
 from textual.css.query import NoMatches
-from textual.screen import Screen
 from textual.widgets import Footer, ProgressBar, Sparkline, Static
 
-from wumpus_tui.messages import ProgressInfo
+from engine.stages import RoundProgress, Stage
 from wumpus_tui.plain import plain_line
+from wumpus_tui.screens.base import WumpusScreen
 
-STAGES = (
-    ("sample", "Choosing the training games"),
-    ("train", "Learning what you rewarded"),
-    ("evaluate", "Testing the agent in 1000 games"),
-    ("attribute", "Measuring what matters to it"),
-    ("explain", "Writing the explanation"),
+STAGES: tuple[tuple[Stage, str], ...] = (
+    (Stage.SAMPLE, "Choosing the training games"),
+    (Stage.TRAIN, "Learning what you rewarded"),
+    (Stage.EVALUATE, "Testing the agent in 1000 games"),
+    (Stage.ATTRIBUTE, "Measuring what matters to it"),
+    (Stage.EXPLAIN, "Writing the explanation"),
 )
-STAGE_ALIASES = {
-    "sampled": "sample",
-    "sampling": "sample",
-    "trained": "train",
-    "training": "train",
-    "evaluated": "evaluate",
-    "evaluation": "evaluate",
-    "attributed": "attribute",
-    "attribution": "attribute",
-    "shap": "attribute",
-    "explained": "explain",
-    "explanation": "explain",
-}
+"""The pipeline's stages as the screen lists them."""
 
 
 LOSS_LABEL = "Loss (lower: closer to your games)"
 """The learner's loss in words a demonstrator can follow, and its name for researchers."""
 
 
-def stage_key(name: str) -> str:
-    """The screen's name for a pipeline stage (the loop may say 'trained' or 'training')."""
-    return STAGE_ALIASES.get(name, name)
-
-
-class TrainingScreen(Screen[None]):
+class TrainingScreen(WumpusScreen[None]):
     """Round k is training; keys: c cancel (asks first), Enter train again after a cancel."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -62,8 +45,8 @@ class TrainingScreen(Screen[None]):
     def __init__(self, round_index: int) -> None:
         super().__init__()
         self.round_index = round_index
-        self.current_stage = ""
-        self.done: list[str] = []
+        self.current_stage: Stage | None = None
+        self.done: list[Stage] = []
         self.stopped = False
 
     def compose(self) -> ComposeResult:
@@ -99,8 +82,10 @@ class TrainingScreen(Screen[None]):
         """Whether the round about to run uses an online explainer (the session's choice)."""
         from wumpus_tui.pipeline import round_sends_data_away
 
-        session = self.app.session
-        return session is not None and round_sends_data_away(session, self.app.explainer_settings)
+        session = self.wumpus.session
+        return session is not None and round_sends_data_away(
+            session, self.wumpus.explainer_settings
+        )
 
     def on_mount(self) -> None:
         """Draw the stages and any progress already received."""
@@ -108,13 +93,13 @@ class TrainingScreen(Screen[None]):
         self.query_one("#training-status", Static).update(
             "Your demonstrations are saved. This takes a minute or so."
         )
-        if self.app.latest_progress is not None:
-            self.show_progress(*self.app.latest_progress)
+        if self.wumpus.latest_progress is not None:
+            self.show_progress(*self.wumpus.latest_progress)
 
     def _draw_stages(self) -> None:
         lines = []
         for key, label in STAGES:
-            if key == "sample" and self.round_index == 0:
+            if key is Stage.SAMPLE and self.round_index == 0:
                 continue
             if key in self.done:
                 mark = "✓"
@@ -125,15 +110,15 @@ class TrainingScreen(Screen[None]):
             lines.append(f" {mark} {label}")
         self.query_one("#stages", Static).update("\n".join(lines))
 
-    def show_progress(self, info: ProgressInfo, losses: Sequence[float]) -> None:
+    def show_progress(self, info: RoundProgress, losses: Sequence[float]) -> None:
         """Called by the App for each progress message (on the event loop)."""
         if not self.is_mounted:
             return
         with contextlib.suppress(NoMatches):  # a late message while the app shuts down
             self._show_progress(info, losses)
 
-    def _show_progress(self, info: ProgressInfo, losses: Sequence[float]) -> None:
-        key = stage_key(info.stage)
+    def _show_progress(self, info: RoundProgress, losses: Sequence[float]) -> None:
+        key = info.stage
         if key != self.current_stage and self.current_stage and self.current_stage not in self.done:
             self.done.append(self.current_stage)
         self.current_stage = key
@@ -142,8 +127,8 @@ class TrainingScreen(Screen[None]):
         self.stopped = False
         self._draw_stages()
         # The bar shows the whole round (it would restart at every stage otherwise).
-        done = info.overall if info.overall is not None else info.fraction
-        self.query_one(ProgressBar).update(total=1.0, progress=max(0.0, min(1.0, done)))
+        done = max(0.0, min(1.0, info.overall))
+        self.query_one(ProgressBar).update(total=1.0, progress=done)
         if losses:
             self.query_one(Sparkline).data = list(losses)
             trend = ""
@@ -169,7 +154,7 @@ class TrainingScreen(Screen[None]):
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Cancel while running; Train again only once stopped."""
-        running = self.app.round_running
+        running = self.wumpus.round_running
         if action == "cancel":
             return running
         if action == "retry":
@@ -178,12 +163,12 @@ class TrainingScreen(Screen[None]):
 
     def action_cancel(self) -> None:
         """Ask whether to cancel (the same question as ctrl+c)."""
-        self.app.action_interrupt()
+        self.wumpus.action_interrupt()
 
     def action_retry(self) -> None:
         """Start the round's pipeline again (finished stages are skipped by the pipeline)."""
         self.stopped = False
-        self.app.start_round()
+        self.wumpus.start_round()
         self.query_one("#training-heading", Static).update(self._heading())
         self.query_one("#training-status", Static).update("Training again...")
         self.refresh_bindings()

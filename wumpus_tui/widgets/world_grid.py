@@ -109,7 +109,9 @@ class WorldGrid(Widget, can_focus=True):
         """(width, height) of one cell in characters: big on the 4x4 map, small on big maps;
         smaller below 80x24, larger from 110x36 (a larger grid is easier to read)."""
         rows = self.state.world_map.nrow if self.state is not None else 4
-        size = getattr(self.app, "size_class", "normal")
+        # The App marks its size class for the stylesheet; the grid reads the same mark.
+        size = "small" if self.app.has_class("-small") else "normal"
+        size = "large" if self.app.has_class("-large") else size
         return CELL_SIZES[size][0 if rows <= 4 else 1 if rows <= 8 else 2]
 
     def get_content_width(self, container: Size, viewport: Size) -> int:
