@@ -31,14 +31,8 @@ if TYPE_CHECKING:
     from engine.demonstrations import Demonstration
     from engine.session import Interview, OpenSession, Session, SessionStore
     from engine.stages import RoundProgress
+    from wumpus_tui import messages
     from wumpus_tui.factory import AppOptions
-    from wumpus_tui.messages import (
-        RoundAdvanced,
-        RoundCancelled,
-        RoundFailed,
-        RoundFinished,
-        RoundProgressed,
-    )
     from wumpus_tui.pipeline import RoundRunner
 
 # engine modules are imported inside the methods that use them, after the first frame
@@ -330,23 +324,23 @@ class WumpusApp(App[int]):
         if newest is not None and newest is not self.session and self.current is not None:
             self.replace_session(newest)  # its message may still be queued: saved by the quit
 
-    def on_round_progressed(self, message: RoundProgressed) -> None:
+    def on_round_progressed(self, message: messages.RoundProgressed) -> None:
         """Keep the latest progress and show it on the training screen."""
         self.rounds.progressed(message)
 
-    def on_round_advanced(self, message: RoundAdvanced) -> None:
+    def on_round_advanced(self, message: messages.RoundAdvanced) -> None:
         """A stage finished: save its session and make it the open one (the one writer)."""
         self.rounds.advanced(message)
 
-    def on_round_finished(self, message: RoundFinished) -> None:
+    def on_round_finished(self, message: messages.RoundFinished) -> None:
         """Every stage is saved: show the results."""
         self.rounds.finished(message)
 
-    def on_round_cancelled(self, message: RoundCancelled) -> None:
+    def on_round_cancelled(self, message: messages.RoundCancelled) -> None:
         """Tell the training screen; everything finished so far is saved."""
         self.rounds.cancelled(message)
 
-    def on_round_failed(self, message: RoundFailed) -> None:
+    def on_round_failed(self, message: messages.RoundFailed) -> None:
         """Explain the failure in plain words; the traceback goes to the log."""
         self.rounds.failed(message)
 
