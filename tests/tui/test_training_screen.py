@@ -144,3 +144,30 @@ async def test_the_log_is_redacted_in_any_letter_case(
     assert "refused" in content
     assert QUOTED_SECRET.lower() not in content.lower()
     assert content.count("[redacted]") >= 4
+
+
+async def test_a_stage_the_disk_cannot_hold_stops_the_round_in_plain_words(
+    sessions_dir: Path,
+) -> None:
+    """The App saves each stage the worker yields; a full disk stops the round, says so, and
+    leaves the file as it was (the worker itself never writes)."""
+    from tests.tui.fakes import FullDisk
+
+    ready_to_train(sessions_dir, "offline")
+    storage = FullDisk()
+    store = SessionStore(sessions_dir, storage=storage)
+    gate = threading.Event()
+    app = build_app(sessions_dir, store=store, round_runner=fake_round_runner(gate=gate))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        training = app.screen
+        assert isinstance(training, TrainingScreen)
+        await wait_until(pilot, lambda: app.latest_progress is not None)
+        storage.full = True
+        gate.set()  # the round yields its filled session: the App's save fails
+        await wait_until(pilot, lambda: isinstance(app.screen, ErrorScreen))
+        assert "disk is full" in screen_text(app.screen)
+        await wait_until(pilot, lambda: not app.round_running)
+        assert training.stopped
+    [entry] = SessionStore(sessions_dir).list()
+    assert SessionStore(sessions_dir).load(entry.id).rounds == []
