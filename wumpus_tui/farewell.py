@@ -7,25 +7,24 @@ should not have to guess whether the work was kept, or that a game in progress w
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
-from textual.screen import ModalScreen
+from textual.screen import ModalScreen, Screen
 
 from engine.session import Session, session_status
+from wumpus_tui.screens import PlaysAGame
 
 
-def session_screen(stack: Sequence[Any]) -> Any:
+def session_screen(stack: Sequence[Screen]) -> Screen | None:
     """The screen the user works on, under any dialog or help opened above it."""
     return next((screen for screen in reversed(stack) if not isinstance(screen, ModalScreen)), None)
 
 
-def farewell_text(session: Session | None, screen: Any) -> str | None:
+def farewell_text(session: Session | None, screen: Screen | None) -> str | None:
     """The text for `session` as the user left it on `screen` (None without a session)."""
     if session is None:
         return None
     status = session_status(session)
-    episode = getattr(screen, "episode", None)
-    in_a_game = episode is not None and episode.steps and not getattr(screen, "game_over", True)
+    in_a_game = isinstance(screen, PlaysAGame) and screen.in_a_game
     unfinished = " The game you had started was not kept." if in_a_game else ""
     if status.phase == "finished" and status.interview_done:
         # Nothing is left to go on with (issue 13): say where to read it again instead.

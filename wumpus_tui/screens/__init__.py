@@ -40,6 +40,16 @@ class HoldsTypedWork(Protocol):
 
 
 @runtime_checkable
+class PlaysAGame(Protocol):
+    """A screen where a game may be under way (the demonstration screen)."""
+
+    @property
+    def in_a_game(self) -> bool:
+        """A game has been started and not finished (leaving drops it)."""
+        ...
+
+
+@runtime_checkable
 class ListsSessions(Protocol):
     """A screen listing the session files (home)."""
 
