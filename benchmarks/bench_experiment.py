@@ -53,7 +53,8 @@ def time_round(repeat: int = 5) -> list[float]:
     times = []
     for i in range(repeat + 1):
         session = Session(id=f"bench-{i}", name="bench", world=WorldSettings(slip=0.1))
-        session.demonstrations = simulate_demonstrations(session.world.to_config(), "naive", 15, i)
+        demos = simulate_demonstrations(session.world.to_config(), "naive", 15, i)
+        session = session.changed(demonstrations=demos)
         start = time.perf_counter()
         run_round(session, save=lambda _s: None)
         if i:  # the first call pays torch's import and first-call costs

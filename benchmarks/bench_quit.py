@@ -26,7 +26,8 @@ async def quit_wait(folder: Path) -> float:
 
     store = SessionStore(folder)
     session = store.new_session("bench")
-    session.demonstrations = simulate_demonstrations(session.world.to_config(), "optimal", 15, 0)
+    demos = simulate_demonstrations(session.world.to_config(), "optimal", 15, 0)
+    session = session.changed(demonstrations=demos)
     store.save(session)
     started, release = threading.Event(), threading.Event()
 

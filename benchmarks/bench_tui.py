@@ -63,7 +63,7 @@ def _session(folder: Path, demonstrations: int) -> str:
     store = SessionStore(folder)
     session = store.new_session("bench", world=WorldSettings(slip=0.1))
     demos = simulate_demonstrations(session.world.to_config(), "optimal", demonstrations, 0)
-    session.demonstrations = demos
+    session = session.changed(demonstrations=demos)
     store.save(session)
     return session.id
 

@@ -19,6 +19,7 @@ from engine.loop.pipeline import run_round
 from engine.loop.sampling import derive_seed
 from engine.session import LoopSettings, Session, SessionStore, WorldSettings
 from engine.simulation import simulate_demonstrations
+from engine.stages import Stage
 
 CREATED_AT = "2025-01-01T00:00:00+00:00"
 """A fixed creation time, so regenerated files differ only where results differ."""
@@ -41,10 +42,10 @@ def untrained_example(slip: float, seed: int = 0) -> Session:
         world=WorldSettings(slip=slip),
         loop=LoopSettings(seed=seed),
     )
-    session.demonstrations = simulate_demonstrations(
+    demonstrations = simulate_demonstrations(
         session.world.to_config(), "naive", 15, derive_seed(seed, 0, "demonstrate")
     )
-    return session
+    return session.changed(demonstrations=demonstrations)
 
 
 def two_round_example(slip: float = 0.0, seed: int = 0) -> Session:
@@ -54,22 +55,17 @@ def two_round_example(slip: float = 0.0, seed: int = 0) -> Session:
     )
     config = session.world.to_config()
     session = run_round(session, save=lambda _s: None)
-    first = session.rounds[0]
-    first.stages_done = [*first.stages_done, "reviewed"]
-    first.rating = 2
-    first.stages_done = [*first.stages_done, "rated"]
-    first.choice = "correct"
-    demonstrator = CorrectiveDemonstrator().after_round(session.condition, first)
-    session.demonstrations = [
-        *session.demonstrations,
-        *demonstrator.demonstrate(
-            config,
-            session.loop.corrective_demonstrations,
-            derive_seed(seed, 1, "demonstrate"),
-            round_index=1,
-            first_index=len(session.demonstrations),
-        ),
-    ]
+    stages = [*session.rounds[0].stages_done, Stage.REVIEW, Stage.RATE]
+    session = session.with_round_changes(0, stages_done=stages, rating=2, choice="correct")
+    demonstrator = CorrectiveDemonstrator().after_round(session.condition, session.rounds[0])
+    corrective = demonstrator.demonstrate(
+        config,
+        session.loop.corrective_demonstrations,
+        derive_seed(seed, 1, "demonstrate"),
+        round_index=1,
+        first_index=len(session.demonstrations),
+    )
+    session = session.changed(demonstrations=[*session.demonstrations, *corrective])
     return run_round(session, save=lambda _s: None)
 
 

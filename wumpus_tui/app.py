@@ -38,7 +38,7 @@ from wumpus_tui.theme import (
 
 if TYPE_CHECKING:
     from engine.demonstrations import Demonstration
-    from engine.session import OpenSession, SessionStore
+    from engine.session import OpenSession, Session, SessionStore
     from wumpus_tui.pipeline import RoundRunner
 
 # engine modules are imported inside the methods that use them, after the first frame
@@ -247,8 +247,7 @@ class WumpusApp(RoundWork, App[int]):
         self.close_session()
         try:
             self.current = self.store.create(name, **fields)
-            self.current.session.created_at = self.clock()
-            self.current.save()
+            self.current.save(self.current.session.changed(created_at=self.clock()))
         except (SessionError, ValueError) as error:
             self.show_error("The session could not be created", str(error))
             return
@@ -296,6 +295,19 @@ class WumpusApp(RoundWork, App[int]):
             self.show_error("Your work could not be saved", error)
         return error is None
 
+    def commit(self, session: Session) -> bool:
+        """Save `session` as the open one's new state; a failure is shown, the old one kept."""
+        from engine.session import SessionError
+
+        if self.current is None:
+            return False
+        try:
+            self.current.save(session)
+        except (SessionError, OSError) as error:
+            self.show_error("Your work could not be saved", str(error))
+            return False
+        return True
+
     def close_session(self) -> None:
         """Release the open session's lock; a round worker's later saves are refused first."""
         if self.current is not None:
@@ -304,16 +316,15 @@ class WumpusApp(RoundWork, App[int]):
             self.current = None
 
     def record_demonstration(self, demonstration: Demonstration) -> None:
-        """Append a finished episode to the session and save at once."""
-        self.current.session.demonstrations = [*self.current.session.demonstrations, demonstration]
+        """Append a finished episode to the session and save at once (held even if the save
+        fails: the game is not lost, and the next save or the quit writes it)."""
+        self.current.session = self.current.session.with_demonstration(demonstration)
         self.save()
 
     def update_round(self, index: int, **fields: Any) -> None:
-        """Set fields of a round record (rating, choice, stages) and save."""
-        record = self.current.session.rounds[index]
-        for name, value in fields.items():
-            setattr(record, name, value)
-        self.current.session.rounds = list(self.current.session.rounds)  # re-validate
+        """Set fields of a round record (rating, choice, stages) and save (held even if the
+        save fails, like a demonstration)."""
+        self.current.session = self.current.session.with_round_changes(index, **fields)
         self.save()
 
     # -- actions -----------------------------------------------------------------------------

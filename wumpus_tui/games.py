@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from engine.demonstrations import Demonstration
 from engine.session import RoundRecord, Session
 
 GAME_OUTCOME_WORDS = {
@@ -19,21 +18,6 @@ GAME_OUTCOME_WORDS = {
     "timeout": "out of moves",
 }
 """A game's outcome in a few words (a row of the games list)."""
-
-
-def set_excluded(session: Session, demo_id: str, excluded: bool) -> Demonstration:
-    """Mark one game as left out of learning (or take that back); returns the new record.
-
-    Demonstrations are frozen: the record is replaced in `session.demonstrations` (which the
-    session validates again). The caller saves.
-    """
-    demonstrations = list(session.demonstrations)
-    for i, demo in enumerate(demonstrations):
-        if demo.id == demo_id:
-            demonstrations[i] = demo.model_copy(update={"excluded": excluded})
-            session.demonstrations = demonstrations
-            return demonstrations[i]
-    raise KeyError(demo_id)
 
 
 def trained_rounds_using(session: Session, demo_id: str) -> list[int]:

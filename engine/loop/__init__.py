@@ -15,24 +15,23 @@ from engine.loop.corrective import (
     recommendations_for,
 )
 from engine.loop.pipeline import (
-    STAGES,
-    PipelineStage,
     RoundCancelled,
     RoundOptions,
-    RoundProgress,
     explanation_context,
     pending_round_index,
+    round_stages,
     run_round,
 )
 from engine.loop.sampling import TrainingDraw, derive_seed, draw_earlier, training_draw
+from engine.stages import PIPELINE_STAGES, RoundProgress, Stage
 
 __all__ = [
-    "STAGES",
+    "PIPELINE_STAGES",
     "CorrectiveDemonstrator",
-    "PipelineStage",
     "RoundCancelled",
     "RoundOptions",
     "RoundProgress",
+    "Stage",
     "TrainingDraw",
     "apply_recommendation",
     "apply_recommendations",
@@ -42,6 +41,7 @@ __all__ = [
     "paper_rule_recommendations",
     "pending_round_index",
     "recommendations_for",
+    "round_stages",
     "run_round",
     "training_draw",
 ]

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from engine.explanation.types import Backend
 from engine.loop.corrective import CorrectiveDemonstrator
-from engine.loop.pipeline import RoundOptions, RoundProgress, run_round
+from engine.loop.pipeline import RoundOptions, run_round
 from engine.loop.sampling import derive_seed
 from engine.loop.weights import FAILURE_WEIGHT, RECENCY_WEIGHT
 from engine.session.models import (
@@ -29,6 +29,7 @@ from engine.session.models import (
     Session,
     WorldSettings,
 )
+from engine.stages import RoundProgress
 
 if TYPE_CHECKING:
     from engine.irl import IRLSettings
@@ -229,7 +230,7 @@ def simulate_session(
         attribution_method=settings.attribution_method,  # type: ignore[arg-type]
     )
     explainer = _explainer(settings.explainer) if settings.condition == "explained" else None
-    session.demonstrations = simulate_demonstrations(
+    first = simulate_demonstrations(
         config,
         "naive",
         settings.initial_demonstrations,
@@ -238,21 +239,22 @@ def simulate_session(
     # A round never trains on failures alone (DESIGN §9): like a person asked for one more
     # game, the naive demonstrator plays on until one of its games reached the goal.
     extra = 0
-    while not any(d.outcome == "goal" for d in session.demonstrations) and extra < MAX_EXTRA:
+    while not any(d.outcome == "goal" for d in first) and extra < MAX_EXTRA:
         extra += 1
-        session.demonstrations += simulate_demonstrations(
+        first += simulate_demonstrations(
             config,
             "naive",
             1,
             derive_seed(seed + extra, 0, "demonstrate"),
-            first_index=len(session.demonstrations),
+            first_index=len(first),
         )
+    session = session.changed(demonstrations=first)
     demonstrator = CorrectiveDemonstrator()
     rows: list[dict[str, Any]] = []
     for index in range(settings.rounds + 1):
         if index > 0:
+            session = session.with_round_changes(index - 1, choice="correct")
             previous = session.rounds[index - 1]
-            previous.choice = "correct"
             demonstrator = demonstrator.after_round(settings.condition, previous)
             new = demonstrator.demonstrate(
                 config,
@@ -261,7 +263,7 @@ def simulate_session(
                 round_index=index,
                 first_index=len(session.demonstrations),
             )
-            session.demonstrations = [*session.demonstrations, *new]
+            session = session.changed(demonstrations=[*session.demonstrations, *new])
 
         def on_round(event: RoundProgress, index: int = index) -> None:
             if progress is not None:
@@ -278,7 +280,7 @@ def simulate_session(
         rows.append(round_row(slip, seed, session, index))
         if progress is not None:
             progress(ExperimentProgress(slip, seed, index, settings.rounds, None, finished=True))
-    session.rounds[-1].choice = "finish"
+    session = session.with_round_changes(len(session.rounds) - 1, choice="finish")
     save(session)
     return rows, session
 

@@ -1,17 +1,19 @@
 """The round pipeline (DESIGN §1, §9): sample → train → evaluate → attribute → explain.
 
-One function, `run_round`, used by the TUI (in a thread worker) and by the CLI's experiment.
-It never mutates the session it is given: it works on a copy, hands a fresh snapshot to the
-caller's `save` after every finished stage, and returns the last one. A round whose record
-already lists some stages in `stages_done` continues from the next stage, so an interrupted
-round (a crash, a cancel, a closed laptop) resumes without redoing finished work.
+`round_stages` yields a new session after every finished stage; its caller is the one
+writer that saves it (the App on its own thread, the CLI in its loop). Sessions are frozen,
+so nothing is copied to keep a snapshot safe: each stage makes a new record and a new
+session, and the one given is never changed. A round whose record already lists some stages
+in `stages_done` continues from the next stage, so an interrupted round (a crash, a cancel, a
+closed laptop) resumes without redoing finished work. `run_round` drives it for callers that
+want the final session (and a `save` per stage).
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
 from engine.errors import Cancelled
@@ -25,60 +27,28 @@ from engine.loop.trained_round import (
 from engine.loop.weights import demonstration_weights
 from engine.session.models import RoundRecord, Session, ShapValues
 from engine.session.status import round_complete
+from engine.stages import PIPELINE_STAGES, ProgressListener, ProgressThrottle, Stage
 
 if TYPE_CHECKING:
     from engine.explanation.base import Explainer
-    from engine.irl import IRLSettings, LearnedReward
-
-PipelineStage = Literal["sample", "train", "evaluate", "attribute", "explain"]
-"""A stage of the pipeline while it runs; `STAGE_RECORD` names it once it is done."""
-
-STAGES: tuple[PipelineStage, ...] = ("sample", "train", "evaluate", "attribute", "explain")
-STAGE_RECORD = {
-    "sample": "sampled",
-    "train": "trained",
-    "evaluate": "evaluated",
-    "attribute": "attributed",
-    "explain": "explained",
-}
-"""The name each stage is recorded under in `RoundRecord.stages_done`."""
-
-STAGE_WEIGHT = {"sample": 0.02, "train": 0.78, "evaluate": 0.08, "attribute": 0.04, "explain": 0.08}
-"""Rough share of a round's time per stage, for one overall progress bar."""
+    from engine.irl import LearnedReward
+    from engine.irl.settings import IRLSettings
 
 Save = Callable[[Session], object]
 ShouldStop = Callable[[], bool]
-
-
-@dataclass(frozen=True)
-class RoundProgress:
-    """One progress event of a running round.
-
-    `fraction` is the share of `stage` done (0 at its start, 1 when it finished); `loss` is
-    the training loss during `train`. `overall` is the share of the whole round.
-    """
-
-    stage: PipelineStage
-    fraction: float
-    message: str
-    loss: float | None = None
-
-    @property
-    def overall(self) -> float:
-        """Share of the whole round done, weighting stages by `STAGE_WEIGHT`."""
-        before = sum(STAGE_WEIGHT[s] for s in STAGES[: STAGES.index(self.stage)])
-        return min(1.0, before + STAGE_WEIGHT[self.stage] * self.fraction)
+Changes = dict[str, Any]
+"""Fields of the round's record a stage sets."""
 
 
 class RoundCancelled(Cancelled):
-    """A round was cancelled; `session` is the last snapshot saved (finished stages kept)."""
+    """A round was cancelled; `session` is the last one yielded (finished stages kept)."""
 
-    def __init__(self, message: str, session: Session, stage: PipelineStage) -> None:
+    def __init__(self, message: str, session: Session, stage: Stage) -> None:
         super().__init__(message)
         self.session = session
         self.stage = stage
 
-    def __reduce__(self) -> tuple[type, tuple[str, Session, PipelineStage]]:
+    def __reduce__(self) -> tuple[type, tuple[str, Session, Stage]]:
         """Pickle with every argument (an exception pickles only its message by default,
         and unpickling then fails: a worker process could not report its cancellation)."""
         return type(self), (str(self.args[0]), self.session, self.stage)
@@ -89,7 +59,7 @@ class RoundOptions:
     """How a round is computed, beyond what the session's loop settings say.
 
     Args:
-        irl_settings: reward-learning hyperparameters (None: `IRLSettings()` defaults).
+        irl_settings: reward-learning hyperparameters (None: the session's learner's).
         episodes: evaluation episodes (None: the session's `loop.episodes`).
         exact_evaluation: evaluate by dynamic programming instead of sampling (episodes 0);
             used where figures must not carry sampling noise (the loop-target tests).
@@ -97,7 +67,8 @@ class RoundOptions:
         keep_shap_values: store the per-row Shapley values (for plots across rounds).
         explain_hidden: also run the explainer under `shap-only` and `none` (stored, not
             shown); off by default so no data leaves the machine for text nobody reads.
-        progress_interval: least seconds between two progress events of one stage.
+        progress_interval: least seconds between two progress events of one stage (the one
+            throttle of a round's progress: listeners show what they receive).
     """
 
     irl_settings: IRLSettings | None = None
@@ -117,167 +88,186 @@ def pending_round_index(session: Session) -> int:
 
 
 @dataclass
-class _Reporter:
-    """Passes progress events on at a bounded rate (stage starts and ends always pass)."""
-
-    callback: Callable[[RoundProgress], None] | None
-    interval: float
-    _last: float = field(default=-float("inf"))
-
-    def __call__(
-        self, stage: PipelineStage, fraction: float, message: str, loss: float | None = None
-    ) -> None:
-        if self.callback is None:
-            return
-        now = time.monotonic()
-        edge = fraction <= 0.0 or fraction >= 1.0
-        if not edge and now - self._last < self.interval:
-            return
-        self._last = now
-        self.callback(RoundProgress(stage, min(max(fraction, 0.0), 1.0), message, loss))
-
-
-@dataclass
 class _Run:
-    """The state of one `run_round` call: the working copy, its record, the learned reward."""
+    """One round being computed: the session so far, its record, the learned reward."""
 
-    work: Session
+    session: Session
     record: RoundRecord
     options: RoundOptions
-    save: Save
-    report: _Reporter
+    report: ProgressThrottle
     should_stop: ShouldStop | None
     explainer: Explainer | None
     learned: LearnedReward | None = None
-    snapshot: Session | None = None
 
     def stopped(self) -> bool:
         return self.should_stop is not None and bool(self.should_stop())
 
-    def finish(self, stage: PipelineStage, seconds: float) -> None:
-        """Record `stage` as done with its time, and save a snapshot."""
-        pipeline = dict(self.record.hyperparameters.get("pipeline", {}))
-        timings = dict(pipeline.get("stage_seconds", {}))
-        timings[stage] = round(seconds, 4)
-        pipeline["stage_seconds"] = timings
-        self.record.hyperparameters = {**self.record.hyperparameters, "pipeline": pipeline}
-        self.record.stages_done = [*self.record.stages_done, STAGE_RECORD[stage]]
-        self.snapshot = self.work.model_copy(deep=True)
-        self.save(self.snapshot)
-
-    def note(self, **values: Any) -> None:
-        """Add `values` to the record's `hyperparameters["pipeline"]`."""
+    def pipeline_notes(self, **values: Any) -> Changes:
+        """The record's `hyperparameters` with `values` added to its "pipeline" part."""
         pipeline = {**self.record.hyperparameters.get("pipeline", {}), **values}
-        self.record.hyperparameters = {**self.record.hyperparameters, "pipeline": pipeline}
+        return {"hyperparameters": {**self.record.hyperparameters, "pipeline": pipeline}}
+
+    def finish(self, stage: Stage, changes: Changes, seconds: float) -> Session:
+        """A new record with the stage's `changes`, its time and its name; the new session."""
+        self.record = self.record.model_copy(update=changes)
+        timings = {**self.record.hyperparameters.get("pipeline", {}).get("stage_seconds", {})}
+        timings[_TIMING_NAME[stage]] = round(seconds, 4)
+        self.record = RoundRecord.model_validate(
+            {
+                **self.record.__dict__,
+                **self.pipeline_notes(stage_seconds=timings),
+                "stages_done": [*self.record.stages_done, stage],
+            }
+        )
+        self.session = self.session.with_round(self.record)
+        return self.session
 
 
-def run_round(
+_TIMING_NAME = {
+    Stage.SAMPLE: "sample",
+    Stage.TRAIN: "train",
+    Stage.EVALUATE: "evaluate",
+    Stage.ATTRIBUTE: "attribute",
+    Stage.EXPLAIN: "explain",
+}
+"""The key of each stage's wall time in the record's `stage_seconds` (as files store it)."""
+
+
+def _new_record(session: Session, index: int) -> RoundRecord:
+    """The record of a round about to start: its training draw, seeds and weights."""
+    draw = training_draw(session, index)  # raises if demonstrations are missing
+    training_set = list(draw.training_set)
+    loop = session.loop
+    return RoundRecord(
+        index=index,
+        training_set=training_set,
+        sampled_ids=list(draw.sampled_ids),
+        sample_seed=draw.sample_seed,
+        seed=derive_seed(loop.seed, index, "train"),
+        training_weights=demonstration_weights(
+            [session.demonstration(i) for i in training_set],
+            round_index=index,
+            learner=loop.learner,
+            failure_weight=loop.failure_weight,
+            recency_weight=loop.recency_weight,
+        ),
+    )
+
+
+def round_stages(
     session: Session,
     *,
-    save: Save,
     options: RoundOptions | None = None,
     explainer: Explainer | None = None,
-    progress: Callable[[RoundProgress], None] | None = None,
+    progress: ProgressListener | None = None,
     should_stop: ShouldStop | None = None,
-) -> Session:
-    """Run (or resume) the pending round of `session` and return the updated session.
+) -> Iterator[Session]:
+    """Run (or resume) the pending round of `session`, yielding a new session per stage.
 
-    `save(snapshot)` is called after every finished stage with a snapshot the pipeline never
-    touches again (safe to keep from another thread). `explainer` defaults to the offline
-    one. `progress` receives `RoundProgress` events at most every `options.progress_interval`
-    seconds per stage. When `should_stop()` turns true the round stops at the next check and
-    `RoundCancelled` (an `engine.errors.Cancelled`) is raised, carrying the last snapshot:
-    every stage finished before it stays saved. No global state: safe in a thread worker.
+    Each session yielded holds every stage finished so far and is the one to save; the
+    round's result is the last. `explainer` defaults to the offline one. `progress`
+    receives `RoundProgress` events at most every `options.progress_interval` seconds per
+    stage. When `should_stop()` turns true the round stops at the next check and
+    `RoundCancelled` (an `engine.errors.Cancelled`) is raised, carrying the last session
+    yielded: every stage finished before it stays saved. No global state: safe in a thread.
 
     Raises ValueError when the round's demonstrations are not all given, or when a round
     after round 0 follows one whose choice is not `correct`.
     """
     options = options or RoundOptions()
-    work = session.model_copy(deep=True)
-    index = pending_round_index(work)
-    if index > 0 and work.rounds[index - 1].choice != "correct":
+    index = pending_round_index(session)
+    if index > 0 and session.rounds[index - 1].choice != "correct":
         raise ValueError(
             f"round {index} needs round {index - 1}'s choice to be 'correct' (it is "
-            f"{work.rounds[index - 1].choice!r})"
+            f"{session.rounds[index - 1].choice!r})"
         )
-    if index == len(work.rounds):
-        work.rounds = [*work.rounds, RoundRecord(index=index)]
-    record = work.rounds[index]
-    if "sampled" not in record.stages_done:  # a fresh (or never-drawn) record: draw now
-        draw = training_draw(work, index)  # raises if demonstrations are missing
-        record.training_set = list(draw.training_set)
-        record.sampled_ids = list(draw.sampled_ids)
-        record.sample_seed = draw.sample_seed
-        record.seed = derive_seed(work.loop.seed, index, "train")
-        loop = work.loop
-        record.training_weights = demonstration_weights(
-            [work.demonstration(i) for i in record.training_set],
-            round_index=index,
-            learner=loop.learner,
-            failure_weight=loop.failure_weight,
-            recency_weight=loop.recency_weight,
-        )
+    if index < len(session.rounds) and Stage.SAMPLE in session.rounds[index].stages_done:
+        record = session.rounds[index]
+    else:  # a fresh (or never-drawn) record: draw now
+        record = _new_record(session, index)
     run = _Run(
-        work=work,
+        session=session,
         record=record,
         options=options,
-        save=save,
-        report=_Reporter(progress, options.progress_interval),
+        report=ProgressThrottle(progress, options.progress_interval),
         should_stop=should_stop,
         explainer=explainer,
-        snapshot=session,
     )
-    steps: dict[PipelineStage, Callable[[_Run], None]] = {
-        "sample": _sample,
-        "train": _train,
-        "evaluate": _evaluate,
-        "attribute": _attribute,
-        "explain": _explain,
-    }
-    for stage in STAGES:
-        if STAGE_RECORD[stage] in run.record.stages_done:
+    last = session
+    for stage in PIPELINE_STAGES:
+        if stage in run.record.stages_done:
             continue
-        if stage == "explain" and not (work.condition == "explained" or options.explain_hidden):
+        if stage == Stage.EXPLAIN and not (
+            session.condition == "explained" or options.explain_hidden
+        ):
             continue
         if run.stopped():
-            raise RoundCancelled(f"round {index} was cancelled", run.snapshot, stage)
+            raise RoundCancelled(f"round {index} was cancelled", last, stage)
         started = time.perf_counter()
         try:
-            steps[stage](run)
+            changes = _STEPS[stage](run)
         except RoundCancelled:
             raise
         except Cancelled as error:
-            raise RoundCancelled(str(error), run.snapshot, stage) from error
-        run.finish(stage, time.perf_counter() - started)
-    if run.snapshot is session:  # nothing was left to do
-        return work
-    return run.snapshot
+            raise RoundCancelled(str(error), last, stage) from error
+        last = run.finish(stage, changes, time.perf_counter() - started)
+        yield last
 
 
-def _sample(run: _Run) -> None:
+def run_round(
+    session: Session,
+    *,
+    save: Save | None = None,
+    options: RoundOptions | None = None,
+    explainer: Explainer | None = None,
+    progress: ProgressListener | None = None,
+    should_stop: ShouldStop | None = None,
+) -> Session:
+    """Run (or resume) the pending round of `session` and return the final session.
+
+    `round_stages` with `save(session)` called after every finished stage (the caller's
+    writer: a `LockedSaver`, `OpenSession.save`). Returns `session` itself when nothing was
+    left to do. Raises what `round_stages` raises.
+    """
+    last = session
+    for last in round_stages(
+        session,
+        options=options,
+        explainer=explainer,
+        progress=progress,
+        should_stop=should_stop,
+    ):
+        if save is not None:
+            save(last)
+    return last
+
+
+def _sample(run: _Run) -> Changes:
     """The draw was made when the record was created; this stage makes it saved."""
-    run.report("sample", 0.0, "Choosing the demonstrations to learn from")
-    run.report("sample", 1.0, f"Training on {len(run.record.training_set)} demonstrations")
+    run.report(Stage.SAMPLE, 0.0, "Choosing the demonstrations to learn from")
+    run.report(Stage.SAMPLE, 1.0, f"Training on {len(run.record.training_set)} demonstrations")
+    return {}
 
 
 def _learn(run: _Run, message: str) -> LearnedReward:
     """Learn the round's reward (deterministic for the record's seed)."""
     from engine.irl import learn_reward
 
-    settings = run.options.irl_settings or learner_settings(run.work.loop.learner)
+    settings = run.options.irl_settings or learner_settings(run.session.loop.learner)
     if "reward_bound" in run.record.hyperparameters:  # relearning: what it was trained with
         settings = stored_irl_settings(run.record.hyperparameters)
-    demos = [run.work.demonstration(i) for i in run.record.training_set]
+    demos = [run.session.demonstration(i) for i in run.record.training_set]
     stored = run.record.training_weights
     weights = [float(stored.get(i, 1.0)) for i in run.record.training_set]
     cap = max(settings.max_iterations, 1)
 
     def on_progress(iteration: int, loss: float) -> None:
-        run.report("train", iteration / cap, f"{message} (step {iteration}, loss {loss:.3f})", loss)
+        step = f"{message} (step {iteration}, loss {loss:.3f})"
+        run.report(Stage.TRAIN, iteration / cap, step, loss)
 
-    run.report("train", 0.0, message)
+    run.report(Stage.TRAIN, 0.0, message)
     return learn_reward(
-        run.work.world.to_config(),
+        run.session.world.to_config(),
         demos,
         seed=run.record.seed,
         settings=settings,
@@ -287,52 +277,53 @@ def _learn(run: _Run, message: str) -> LearnedReward:
     )
 
 
-def _train(run: _Run) -> None:
-    """Learn the reward and its policy; store settings, curve, reward, policy and time."""
+def _train(run: _Run) -> Changes:
+    """Learn the reward and its policy; keep settings, curve, reward, policy and time."""
     learned = _learn(run, "Learning what your demonstrations reward")
     run.learned = learned
-    record = run.record
-    record.hyperparameters = {
-        **learned.settings.to_dict(),
-        "pipeline": {
-            **record.hyperparameters.get("pipeline", {}),
-            "train_seed": record.seed,
-            "iterations": learned.iterations,
-            "horizon": learned.horizon,
-        },
+    pipeline = {
+        **run.record.hyperparameters.get("pipeline", {}),
+        "train_seed": run.record.seed,
+        "iterations": learned.iterations,
+        "horizon": learned.horizon,
     }
-    record.reward_network = learned.network_state
-    record.loss_curve = [float(x) for x in learned.loss_curve]
-    record.state_reward = [float(x) for x in learned.state_reward]
-    record.policy = learned.policy.astype(int).tolist()
-    record.training_seconds = float(learned.seconds)
-    run.report("train", 1.0, f"Learned the reward in {learned.iterations} steps")
+    run.report(Stage.TRAIN, 1.0, f"Learned the reward in {learned.iterations} steps")
+    return {
+        "hyperparameters": {**learned.settings.to_dict(), "pipeline": pipeline},
+        "reward_network": learned.network_state,
+        "loss_curve": [float(x) for x in learned.loss_curve],
+        "state_reward": [float(x) for x in learned.state_reward],
+        "policy": learned.policy.astype(int).tolist(),
+        "training_seconds": float(learned.seconds),
+    }
 
 
-def _evaluate(run: _Run) -> None:
+def _evaluate(run: _Run) -> Changes:
     """Test the policy on the true reward (sampled, seeded; or exactly)."""
     import numpy as np
 
     from engine.evaluation import evaluate_policy
     from engine.planning import exact_evaluation
 
-    config = run.work.world.to_config()
+    config = run.session.world.to_config()
     policy = np.asarray(run.record.policy, dtype=np.int64)
     if run.options.exact_evaluation:
-        run.report("evaluate", 0.0, "Computing the agent's results exactly")
+        run.report(Stage.EVALUATE, 0.0, "Computing the agent's results exactly")
         result = exact_evaluation(config, policy)
-        run.note(evaluation_method="exact")
+        notes = run.pipeline_notes(evaluation_method="exact")
     else:
-        episodes = run.options.episodes or run.work.loop.episodes
-        seed = derive_seed(run.work.loop.seed, run.record.index, "evaluate")
-        run.report("evaluate", 0.0, f"Testing the agent in {episodes} games")
+        episodes = run.options.episodes or run.session.loop.episodes
+        seed = derive_seed(run.session.loop.seed, run.record.index, "evaluate")
+        run.report(Stage.EVALUATE, 0.0, f"Testing the agent in {episodes} games")
         result = evaluate_policy(config, policy, episodes=episodes, seed=seed)
-        run.note(evaluation_method="sampled", evaluation_seed=seed, evaluation_episodes=episodes)
-    run.record.evaluation = result
-    run.report("evaluate", 1.0, f"The agent won {result.win_rate:.0%} of its games")
+        notes = run.pipeline_notes(
+            evaluation_method="sampled", evaluation_seed=seed, evaluation_episodes=episodes
+        )
+    run.report(Stage.EVALUATE, 1.0, f"The agent won {result.win_rate:.0%} of its games")
+    return {**notes, "evaluation": result}
 
 
-def _attribute(run: _Run) -> None:
+def _attribute(run: _Run) -> Changes:
     """Shapley values of the learned reward at the visited states, weighted by visits."""
     from engine.attribution import attribute_reward, visited_states
     from engine.features import feature_matrix
@@ -344,10 +335,10 @@ def _attribute(run: _Run) -> None:
     if reward_function is None:
         run.learned = _learn(run, "Re-learning the reward to explain it")
         reward_function = run.learned.reward_function
-    run.report("attribute", 0.0, "Working out what the agent pays attention to")
-    model = TabularModel.from_config(run.work.world.to_config())
+    run.report(Stage.ATTRIBUTE, 0.0, "Working out what the agent pays attention to")
+    model = TabularModel.from_config(run.session.world.to_config())
     background = feature_matrix(model)
-    demos = [run.work.demonstration(i) for i in run.record.training_set]
+    demos = [run.session.demonstration(i) for i in run.record.training_set]
     state_ids, counts = visited_states(demos, model.state_index)
     attribution = attribute_reward(
         reward_function,
@@ -357,25 +348,40 @@ def _attribute(run: _Run) -> None:
         method=run.options.attribution_method,
         row_states=state_ids,
     )
-    run.note(attribution_method=run.options.attribution_method)
-    run.record.shap = list(attribution.summary)
+    changes: Changes = {
+        **run.pipeline_notes(attribution_method=run.options.attribution_method),
+        "shap": list(attribution.summary),
+    }
     if run.options.keep_shap_values:
-        run.record.shap_values = ShapValues(
+        changes["shap_values"] = ShapValues(
             state_ids=[int(s) for s in state_ids],
             cells=[(int(model.state_agent[s]), int(model.state_monster[s])) for s in state_ids],
             weights=[float(w) for w in counts],
             values=attribution.values.tolist(),
             base_value=float(attribution.base_value),
         )
-    run.report("attribute", 1.0, "Computed the Shapley values")
+    run.report(Stage.ATTRIBUTE, 1.0, "Computed the Shapley values")
+    return changes
 
 
-def _explain(run: _Run) -> None:
+def _explain(run: _Run) -> Changes:
     """Ask the explainer for the round's explanation (the offline one by default)."""
     from engine.explanation import OfflineExplainer
 
     explainer = run.explainer or OfflineExplainer()
-    context = explanation_context(run.work, run.record.index)
-    run.report("explain", 0.0, f"Writing the explanation ({explainer.backend}, {explainer.model})")
-    run.record.explanation = explainer.explain(context, should_stop=run.should_stop)
-    run.report("explain", 1.0, "The explanation is ready")
+    context = explanation_context(run.session, run.record.index)
+    where = f"{explainer.backend}, {explainer.model}"
+    run.report(Stage.EXPLAIN, 0.0, f"Writing the explanation ({where})")
+    explanation = explainer.explain(context, should_stop=run.should_stop)
+    run.report(Stage.EXPLAIN, 1.0, "The explanation is ready")
+    return {"explanation": explanation}
+
+
+_STEPS: dict[Stage, Callable[[_Run], Changes]] = {
+    Stage.SAMPLE: _sample,
+    Stage.TRAIN: _train,
+    Stage.EVALUATE: _evaluate,
+    Stage.ATTRIBUTE: _attribute,
+    Stage.EXPLAIN: _explain,
+}
+"""What each pipeline stage computes: the record fields it sets."""

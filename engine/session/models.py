@@ -20,6 +20,7 @@ from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Backend, Explanation
 from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
+from engine.stages import Stage
 from engine.text_safety import safe_text
 
 if TYPE_CHECKING:
@@ -41,8 +42,6 @@ weighted games; the default) or `paper` (equal weights, reward free in sign)."""
 Choice = Literal["correct", "finish"]
 """The demonstrator's choice after a round: give corrective demonstrations, or stop."""
 
-Stage = Literal["sampled", "trained", "evaluated", "attributed", "explained", "reviewed", "rated"]
-"""Pipeline and user stages of a round, recorded as they finish so a resume can skip them."""
 
 MAX_STEPS_LIMIT = 10_000
 """Longest episode limit a session may ask for (issue 12: the schema took any number, and a
@@ -220,9 +219,9 @@ class RoundRecord(BaseModel):
     are None (or empty) until their stage has finished.
     """
 
-    model_config = ConfigDict(
-        extra="forbid", validate_assignment=True, use_attribute_docstrings=True
-    )
+    # Frozen: a stage makes a new record (`model_copy(update=...)`), so a record handed to
+    # another thread never changes under it.
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     index: int = Field(ge=0)
     """Round number: 0 for the first training, 1, 2, ... for corrective rounds."""
@@ -290,7 +289,7 @@ class RoundRecord(BaseModel):
 class Interview(BaseModel):
     """The demonstrator's answers to the closing questions (`INTERVIEW_QUESTIONS`)."""
 
-    model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     answers: dict[str, SafeText] = Field(default_factory=dict)
     """Answer per question key; unanswered questions are absent."""
@@ -308,15 +307,14 @@ class Interview(BaseModel):
 
 
 class Session(BaseModel):
-    """One demonstrator's session: settings, every demonstration, every round, the interview.
+    """One demonstrator's session: settings, every demonstration, every round, the interview."""
 
-    Mutable (the app appends as the user works); the store validates it again on every save,
-    so a session that would not load is never written.
-    """
-
-    model_config = ConfigDict(
-        extra="forbid", validate_assignment=True, use_attribute_docstrings=True
-    )
+    # Frozen: every change makes a new session (`changed` and the `with_*` methods below,
+    # validated; or `model_copy(update=...)`, not), so one is handed between threads and
+    # kept as a snapshot without a deep copy, and only its writer (the App, the CLI's loop)
+    # decides what is saved. The store checks the whole session again on every save, so a
+    # session that would not load is never written.
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     schema_version: int = SCHEMA_VERSION
     """Version of the file format; files of older versions are migrated on load."""
@@ -381,6 +379,49 @@ class Session(BaseModel):
         while f"d{n:03d}" in taken:
             n += 1
         return f"d{n:03d}"
+
+    def changed(self, **fields: Any) -> Session:
+        """A new session with `fields` replaced, validated as a loaded one is.
+
+        Cheap: the parts not replaced are already-validated models and are not checked
+        again; the replaced fields and the cross-field rules (`check_session`) are. Unlike a
+        bare `model_copy(update=...)`, a change that would make the file unloadable raises
+        here (pydantic's `ValidationError`, a `ValueError`), where it was made.
+        """
+        unknown = sorted(set(fields) - set(type(self).model_fields))
+        if unknown:
+            raise ValueError(f"a session has no field {', '.join(unknown)}")
+        return type(self).model_validate({**self.__dict__, **fields})
+
+    def with_demonstration(self, demonstration: Demonstration) -> Session:
+        """This session with one more finished demonstration."""
+        return self.changed(demonstrations=[*self.demonstrations, demonstration])
+
+    def with_round(self, record: RoundRecord) -> Session:
+        """This session with `record` as `rounds[record.index]` (replaced, or appended next)."""
+        rounds = list(self.rounds)
+        if record.index < len(rounds):
+            rounds[record.index] = record
+        else:
+            rounds.append(record)  # a gap is refused by the cross-field rules
+        return self.changed(rounds=rounds)
+
+    def with_round_changes(self, index: int, **fields: Any) -> Session:
+        """This session with fields of round `index` changed (rating, choice, stages_done)."""
+        record = self.rounds[index]
+        unknown = sorted(set(fields) - set(type(record).model_fields))
+        if unknown:
+            raise ValueError(f"a round has no field {', '.join(unknown)}")
+        return self.with_round(type(record).model_validate({**record.__dict__, **fields}))
+
+    def with_excluded(self, demonstration_id: str, excluded: bool) -> Session:
+        """This session with one game left out of learning (or taken back); KeyError if none."""
+        self.demonstration(demonstration_id)
+        demonstrations = [
+            d.model_copy(update={"excluded": excluded}) if d.id == demonstration_id else d
+            for d in self.demonstrations
+        ]
+        return self.changed(demonstrations=demonstrations)
 
     def to_json_bytes(self) -> bytes:
         """The file's bytes: UTF-8 JSON with the documented keys (aliases such as `return`)."""

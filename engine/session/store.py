@@ -63,8 +63,8 @@ class SessionEntry:
 class OpenSession:
     """A session held open by this process: its lock, its file, and the session itself.
 
-    The app keeps one while the user works and calls `save()` after every demonstration and
-    stage; `close()` (or leaving the `with` block) releases the lock.
+    The app keeps one while the user works and calls `save(new_session)` after every
+    demonstration and stage; `close()` (or leaving the `with` block) releases the lock.
     """
 
     def __init__(self, store: SessionStore, session: Session, path: Path, lock: SessionLock):
@@ -73,9 +73,16 @@ class OpenSession:
         self.path = path
         self.lock = lock
 
-    def save(self) -> Path:
-        """Save the session atomically back to its file."""
-        return self.store.save(self.session, path=self.path)
+    def save(self, session: Session | None = None) -> Path:
+        """Save `session` (default: the one held) atomically to the file, then hold it.
+
+        The handle is the session's one writer: a new session (sessions are frozen) becomes
+        `self.session` only once it is on disk, so a failed save leaves the last saved one.
+        """
+        session = self.session if session is None else session
+        path = self.store.save(session, path=self.path)
+        self.session = session
+        return path
 
     def close(self) -> None:
         """Release the lock (idempotent); unsaved changes are not saved."""

@@ -28,9 +28,11 @@ def study(tmp_path: Path) -> Path:
         shutil.copy(path, folder / path.name)
     store = SessionStore(folder)
     session = store.load(folder / "example-two-rounds.json")
-    session.interview = Interview(
-        answers={"understood": "mostly", "improve": "bigger letters, please"},
-        completed_at="2026-12-15T03:00:00+00:00",
+    session = session.changed(
+        interview=Interview(
+            answers={"understood": "mostly", "improve": "bigger letters, please"},
+            completed_at="2026-12-15T03:00:00+00:00",
+        )
     )
     store.save(session)
     (folder / "broken.json").write_text("{", encoding="utf-8")

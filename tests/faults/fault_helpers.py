@@ -41,13 +41,13 @@ def sample_bytes(demonstrations: int = 4, rounds: int = 1) -> bytes:
 
     store = SessionStore(Path("/nonexistent-folder-for-ids"))
     session = store.new_session("Fault sample Ünïcødé ✓", world=WorldSettings(slip=0.1))
-    session.created_at = "2025-01-01T09:00:00+00:00"
-    add_demonstrations(session, max(demonstrations, 1), 0)
+    session = session.changed(created_at="2025-01-01T09:00:00+00:00")
+    session = add_demonstrations(session, max(demonstrations, 1), 0)
     for index in range(rounds):
         if index:
-            session.rounds[index - 1].choice = "correct"
-            add_demonstrations(session, 5, index, seed=index)
-        fill_round(session, index)
+            session = session.with_round_changes(index - 1, choice="correct")
+            session = add_demonstrations(session, 5, index, seed=index)
+        session = fill_round(session, index)
     return session.to_json_bytes()
 
 

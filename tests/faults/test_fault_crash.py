@@ -19,9 +19,9 @@ from pathlib import Path
 
 from fault_helpers import REPO, Cases, cli_env
 
-from engine.loop.pipeline import STAGE_RECORD
 from engine.session import SessionStore
 from engine.session.storage import temporary_path
+from engine.stages import PIPELINE_STAGES
 
 # Creates a session, then gives one simulated demonstration after another, saving after each
 # and printing its id once the save has returned. Odd seeds get a slow disk (chunked writes with
@@ -54,7 +54,7 @@ print("ready", handle.session.id, flush=True)
 index = 0
 while True:
     [demo] = simulate_demonstrations(config, "naive", 1, seed * 1000 + index, first_index=index)
-    handle.session.demonstrations = [*handle.session.demonstrations, demo]
+    handle.session = handle.session.changed(demonstrations=[*handle.session.demonstrations, demo])
     handle.save()
     print("saved", demo.id, flush=True)
     index += 1
@@ -125,7 +125,7 @@ def test_sigkill_during_the_headless_experiment(tmp_path: Path, cases: Cases) ->
     slips = ["0", "0.1"] if cases.soak else ["0"]
     kill_after = [2.0, rng.uniform(3.0, 7.0)]
     kill_after += [rng.uniform(1.0, 12.0) for _ in range(cases(0, 6))]
-    stages = list(STAGE_RECORD.values())
+    stages = [stage.value for stage in PIPELINE_STAGES]
     for run, seconds in enumerate(kill_after):
         folder = tmp_path / f"run{run}"
         args = ["experiment", "--sessions-dir", str(folder), "--slip", *slips, "--rounds", "1"]

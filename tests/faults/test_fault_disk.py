@@ -28,10 +28,10 @@ def test_failed_save_keeps_the_previous_file(tmp_path: Path, operation: str, cod
     storage = FaultyStorage(code=code)
     store = SessionStore(tmp_path / "sessions", storage=storage)
     handle = store.create("Disk fault")
-    handle.session.demonstrations = sample_session().demonstrations[:2]
+    handle.session = handle.session.changed(demonstrations=sample_session().demonstrations[:2])
     handle.save()
     before = handle.path.read_bytes()
-    handle.session.demonstrations = sample_session().demonstrations[:3]
+    handle.session = handle.session.changed(demonstrations=sample_session().demonstrations[:3])
     storage.failing = {operation}
     with pytest.raises(SessionSaveError) as info:
         handle.save()
@@ -86,7 +86,7 @@ def test_random_fault_schedules_never_lose_a_saved_demonstration(
         with store.create("Schedule") as handle:
             on_disk = 0  # demonstrations in the file after the last save that fully succeeded
             for count, (failing, code) in enumerate(schedule, start=1):
-                handle.session.demonstrations = demos[:count]
+                handle.session = handle.session.changed(demonstrations=demos[:count])
                 storage.failing, storage.code = failing, code
                 try:
                     handle.save()

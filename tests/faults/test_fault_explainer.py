@@ -82,7 +82,7 @@ def attributed() -> Session:
     store = SessionStore(Path("/nonexistent-for-ids"))
     session = store.new_session("Explainer faults", world=WorldSettings(slip=0.1))
     config = session.world.to_config()
-    session.demonstrations = simulate_demonstrations(config, "naive", 15, 3)
+    session = session.changed(demonstrations=simulate_demonstrations(config, "naive", 15, 3))
     fast = replace(OPTIONS, irl_settings=IRLSettings(max_iterations=40, min_iterations=5))
     shap_only = session.model_copy(update={"condition": "shap-only"})
     done = run_round(shap_only, save=lambda s: None, options=fast)
@@ -155,7 +155,9 @@ def test_a_full_round_against_a_failing_endpoint(tmp_path: Path) -> None:
 
     store = SessionStore(tmp_path / "sessions")
     session = store.new_session("Full round", world=WorldSettings(slip=0.0))
-    session.demonstrations = simulate_demonstrations(session.world.to_config(), "naive", 15, 5)
+    session = session.changed(
+        demonstrations=simulate_demonstrations(session.world.to_config(), "naive", 15, 5)
+    )
     fast = replace(OPTIONS, irl_settings=IRLSettings(max_iterations=30, min_iterations=5))
     with fake_server("gemini", ("status", 503)) as server:
         explainer = make_explainer(settings_for("gemini", server.url))

@@ -36,8 +36,8 @@ config = handle.session.world.to_config()
 for k in range(5):
     n = len(handle.session.demonstrations)
     [demo] = simulate_demonstrations(config, "naive", 1, k, first_index=n)
-    handle.session.demonstrations = [*handle.session.demonstrations, demo]
-    handle.session.name = f"writer {tag} {k}"
+    handle.session = handle.session.changed(demonstrations=[*handle.session.demonstrations, demo])
+    handle.session = handle.session.changed(name=f"writer {tag} {k}")
     handle.save()
 handle.close()
 """

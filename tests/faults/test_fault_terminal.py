@@ -168,8 +168,7 @@ def test_the_default_round_runner_fits_the_pipeline(monkeypatch: pytest.MonkeyPa
 
     def checked(*args: object, **kwargs: object) -> object:
         inspect.signature(real).bind(*args, **kwargs)  # TypeError when the call does not fit
-        done = args[0].model_copy(deep=True)  # type: ignore[attr-defined]
-        fill_round(done, 0)
+        done = fill_round(args[0], 0)  # type: ignore[arg-type]
         kwargs["save"](done)  # type: ignore[operator]  # as run_round does after each stage
         return done  # run_round never mutates its argument
 

@@ -54,8 +54,7 @@ async def test_two_files_with_one_id_are_both_listed_and_each_opens(tmp_path: Pa
             await pilot.press("enter")
             await pilot.pause()
             assert app.current is not None and app.current.path == expected
-            app.current.session.name = f"edited via {expected.name}"
-            assert app.save()
+            assert app.commit(app.session.changed(name=f"edited via {expected.name}"))
         assert json.loads(expected.read_text())["name"] == f"edited via {expected.name}"
     result = run_cli("sessions", "--sessions-dir", str(folder))
     assert result.returncode == 0 and backup.stem in result.stdout, result.stderr
@@ -82,12 +81,11 @@ def test_the_app_never_saves_over_content_it_did_not_load(tmp_path: Path) -> Non
     opened = store.open(session.id)
     other = SessionStore(tmp_path)  # another program (it ignored the lock)
     newer = other.load(session.id)
-    newer.name = "nine rounds of work"
+    newer = newer.changed(name="nine rounds of work")
     other.save(newer)
     before = snapshot(tmp_path)
-    opened.session.name = "stale copy"
     with pytest.raises(SessionSaveError, match="changed by another program"):
-        opened.save()
+        opened.save(opened.session.changed(name="stale copy"))
     assert snapshot(tmp_path) == before
     opened.close()
 
@@ -171,8 +169,7 @@ def test_saving_through_a_symlinked_session_path_keeps_the_link(tmp_path: Path) 
     link.symlink_to(real)
     store = SessionStore(tmp_path / "sessions")
     with store.open(link) as opened:
-        opened.session.name = "saved through the link"
-        opened.save()
+        opened.save(opened.session.changed(name="saved through the link"))
     assert link.is_symlink() and os.readlink(link) == str(real)
     assert json.loads(real.read_text())["name"] == "saved through the link"
 

@@ -88,8 +88,8 @@ async def test_a_model_name_with_markup_in_a_progress_message(tmp_path: Path) ->
 
     store = SessionStore(tmp_path)
     session = store.new_session("Alice")
-    session.created_at = FIXED_TIME
-    add_demonstrations(session, 15, 0)
+    session = session.changed(created_at=FIXED_TIME)
+    session = add_demonstrations(session, 15, 0)
     store.save(session)
     gate = threading.Event()
     message = "Writing the explanation (openai, llama [/x] [link=evil])"
@@ -122,7 +122,7 @@ def test_a_session_too_large_to_read_back_is_not_written(tmp_path: Path) -> None
     store = SessionStore(tmp_path)
     store.save(session)
     before = (tmp_path / f"{session.id}.json").read_bytes()
-    session.rounds[0].hyperparameters = {"padding": "x" * (17 * 1024 * 1024)}
+    session = session.with_round_changes(0, hyperparameters={"padding": "x" * (17 * 1024 * 1024)})
     with pytest.raises(SessionSaveError, match="the limit is 16 MB"):
         store.save(session)
     assert (tmp_path / f"{session.id}.json").read_bytes() == before

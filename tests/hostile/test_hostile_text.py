@@ -79,7 +79,7 @@ def test_a_reply_full_of_escapes_is_stored_and_saved_without_them(tmp_path: Path
     for text in (explanation.markdown, explanation.model, explanation.recommendations[0].advice):
         assert_safe(text)
     session = decode_session(sample_bytes(4, 1))
-    session.rounds[0].explanation = explanation
+    session = session.with_round_changes(0, explanation=explanation)
     data = encode_session(session)
     assert b"\x1b" not in data and b"\\u001b" not in data and "\u202e".encode() not in data
 
@@ -117,7 +117,9 @@ def test_a_padded_key_is_redacted_in_every_form(monkeypatch: pytest.MonkeyPatch)
     session = decode_session(sample_bytes(4, 1))
     explanation = session.rounds[0].explanation
     echoed = f"the service said: bad key {key} (or {key.upper()}, sk-padded-SECRET%2D)"
-    session.rounds[0].explanation = explanation.model_copy(update={"markdown": echoed})
+    session = session.with_round_changes(
+        0, explanation=explanation.model_copy(update={"markdown": echoed})
+    )
     data = encode_session(session)
     assert key.encode() not in data and key.upper().encode() not in data
     assert b"[redacted]" in data
@@ -150,9 +152,9 @@ async def test_a_model_name_with_markup_shows_on_the_results_screen(tmp_path: Pa
     session = saved_session(folder, "Eve [/x]", rounds=1)
     store = SessionStore(folder)
     loaded = store.load(session.id)
-    record = loaded.rounds[0]
-    record.explanation = record.explanation.model_copy(update={"model": "llama [/x] [link=x]"})
-    loaded.rounds = list(loaded.rounds)
+    explanation = loaded.rounds[0].explanation
+    marked = explanation.model_copy(update={"model": "llama [/x] [link=x]"})
+    loaded = loaded.with_round_changes(0, explanation=marked)
     store.save(loaded)
     app = build_app(folder, session=session.id)
     async with app.run_test(size=(100, 30)) as pilot:

@@ -51,22 +51,25 @@ def saved_session(
     """
     store = SessionStore(folder)
     session = store.new_session(name, world=WorldSettings(slip=slip))
-    session.created_at = FIXED_TIME
-    add_demonstrations(session, demonstrations or (15 if rounds else 0), 0)
+    session = session.changed(created_at=FIXED_TIME)
+    session = add_demonstrations(session, demonstrations or (15 if rounds else 0), 0)
     for index in range(rounds):
         if index > 0:
-            add_demonstrations(session, 5, index, seed=index)
+            session = add_demonstrations(session, 5, index, seed=index)
         last = index == rounds - 1
         win = [0.52, 0.74, 0.9][index % 3]
-        fill_round(session, index, win=win, contradiction=contradiction and last)
+        session = fill_round(session, index, win=win, contradiction=contradiction and last)
         if index < rounds - 1:
             record = session.rounds[index]
-            record.rating = 4 + index
-            record.choice = "correct"
-            record.stages_done = [*record.stages_done, "reviewed", "rated"]
+            session = session.with_round_changes(
+                index,
+                rating=4 + index,
+                choice="correct",
+                stages_done=[*record.stages_done, "reviewed", "rated"],
+            )
     if reviewed and session.rounds:
-        record = session.rounds[-1]
-        record.stages_done = [*record.stages_done, "reviewed"]
+        stages = [*session.rounds[-1].stages_done, "reviewed"]
+        session = session.with_round_changes(-1, stages_done=stages)
     store.save(session)
     return session
 

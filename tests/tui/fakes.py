@@ -135,8 +135,8 @@ def evaluation(win: float) -> EvaluationResult:
 
 def fill_round(
     session: Session, index: int, win: float = 0.52, contradiction: bool = False
-) -> None:
-    """Append (or complete) round `index` as the pipeline would, without training."""
+) -> Session:
+    """The session with round `index` added (or completed) as the pipeline would, untrained."""
     config = session.world.to_config()
     demos = session.demonstrations_of_round(index)
     ids = [d.id for d in demos]
@@ -161,18 +161,18 @@ def fill_round(
         explanation=explanation(session, index, win, ids + sampled, contradiction=contradiction),
         stages_done=["trained", "evaluated", "attributed", "explained"],
     )
-    session.rounds = [*session.rounds[:index], record]
+    return session.changed(rounds=[*session.rounds[:index], record])
 
 
-def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0) -> None:
-    """Append `n` simulated demonstrations for a round (ids continue the session's)."""
+def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0) -> Session:
+    """The session with `n` simulated demonstrations added for a round (ids continue)."""
     config = session.world.to_config()
     first = len(session.demonstrations)
     demos: list[Demonstration] = simulate_demonstrations(
         config, "naive", n, seed, round=round_index, first_index=first
     )
     demos = [d.model_copy(update={"created_at": FIXED_TIME}) for d in demos]
-    session.demonstrations = [*session.demonstrations, *demos]
+    return session.changed(demonstrations=[*session.demonstrations, *demos])
 
 
 def fake_round_runner(
@@ -214,7 +214,7 @@ def fake_round_runner(
             if should_stop():
                 raise Cancelled("cancelled")
             progress(ProgressInfo(stage, 1.0, stage))
-        fill_round(session, index, win=win)
+        session = fill_round(session, index, win=win)
         save(session)
         return session
 

@@ -67,9 +67,11 @@ async def test_a_round_without_a_won_game_asks_for_one_in_plain_words(sessions_d
     won = [d for d in session.demonstrations if d.outcome == "goal"]
     assert won, "the fixture's games should include won ones"
     store = SessionStore(sessions_dir)
-    session.demonstrations = [
-        d.model_copy(update={"excluded": d.outcome == "goal"}) for d in session.demonstrations
-    ]
+    session = session.changed(
+        demonstrations=[
+            d.model_copy(update={"excluded": d.outcome == "goal"}) for d in session.demonstrations
+        ]
+    )
     store.save(session)
     assert session_status(session).needs_a_win
     app = build_app(sessions_dir)
@@ -123,10 +125,13 @@ async def test_games_list_between_games_and_back(sessions_dir: Path) -> None:
 def test_the_rounds_summary_names_weights_and_left_out_games(sessions_dir: Path) -> None:
     session = saved_session(sessions_dir, rounds=2)
     first = session.demonstrations[3].model_copy(update={"excluded": True})
-    session.demonstrations = [first if d.id == first.id else d for d in session.demonstrations]
-    record = session.rounds[1]
-    record.training_set = [d for d in record.training_set if d != first.id]
-    record.training_weights = {i: 1.0 for i in record.training_set}
+    session = session.changed(
+        demonstrations=[first if d.id == first.id else d for d in session.demonstrations]
+    )
+    training_set = [d for d in session.rounds[1].training_set if d != first.id]
+    record = session.rounds[1].model_copy(
+        update={"training_set": training_set, "training_weights": dict.fromkeys(training_set, 1.0)}
+    )
     line = learned_from_line(session, record)
     assert line.startswith(f"Learned from {len(record.training_set)} games (won games count fully")
     assert "did not reach the goal 0.3×" in line and "this round's new games 3×" in line

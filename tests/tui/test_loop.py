@@ -70,7 +70,9 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         for _ in range(3):
             await play_one(pilot, app)
         await pilot.press("space", "down")  # an unfinished game is not a demonstration
-        app.session.name = "Renamed before q"  # in memory only: just q's save writes it
+        app.current.session = app.session.changed(
+            name="Renamed before q"
+        )  # in memory only: just q's save writes it
         await pilot.press("f1", "ctrl+q")  # quit from the help above the game
     assert app.return_code == 0
     assert app.farewell == (
@@ -85,7 +87,7 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         assert isinstance(again.screen, DemonstrationScreen)
         heading = str(again.screen.query_one("#demo-heading").render())
         assert "Demonstration 4 of 15" in heading
-        again.session.name = "Renamed before ctrl+q"
+        again.current.session = again.session.changed(name="Renamed before ctrl+q")
         await pilot.press("ctrl+q")  # ctrl+q saves and quits too
     assert again.return_code == 0
     assert only_session(sessions_dir).name == "Renamed before ctrl+q"
@@ -138,7 +140,9 @@ async def test_quit_while_training_saves(sessions_dir: Path) -> None:
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
         await wait_until(pilot, lambda: app.latest_progress is not None)
-        app.session.name = "Renamed while training"  # the worker has saved nothing yet
+        app.current.session = app.session.changed(
+            name="Renamed while training"
+        )  # the worker has saved nothing yet
         await pilot.press("q")
     assert app.return_code == 0
     session = only_session(sessions_dir)

@@ -142,7 +142,7 @@ def slow_saver(seconds: float | threading.Event, record: dict[str, Any]) -> Call
             seconds.wait(30)
         else:
             time.sleep(seconds)
-        fill_round(copy, session_status(copy).round)
+        copy = fill_round(copy, session_status(copy).round)
         path = record["folder"] / f"{copy.id}.json"
         try:
             with SessionLock(path):

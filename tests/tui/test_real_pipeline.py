@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from engine.session import SessionStore
+from engine.stages import Stage
 from tests.tui.conftest import build_app, play_round, wait_until
 from wumpus_tui.messages import RoundProgressed
 from wumpus_tui.pipeline import default_round_runner
@@ -32,7 +33,7 @@ async def test_round_with_the_real_pipeline(sessions_dir: Path) -> None:
         await play_round(pilot, app, 5)
         await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen), timeout=120)
         assert app.screen.round_index == 1
-    assert {"train", "evaluate", "attribute", "explain"} <= set(stages)
+    assert {Stage.TRAIN, Stage.EVALUATE, Stage.ATTRIBUTE, Stage.EXPLAIN} <= set(stages)
     [entry] = SessionStore(sessions_dir).list()
     session = SessionStore(sessions_dir).load(entry.id)
     assert len(session.rounds) == 2 and session.rounds[1].evaluation is not None

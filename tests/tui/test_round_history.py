@@ -12,7 +12,7 @@ from wumpus_tui.widgets.round_history import history_table
 
 def test_the_table_has_a_timed_out_column_and_fits_39_columns(sessions_dir: Path) -> None:
     session = saved_session(sessions_dir, rounds=3)
-    session.rounds[1].rating = 7
+    session = session.with_round_changes(1, rating=7)
     console = Console(width=39, record=True, color_system=None)
     console.print(history_table(session.rounds))
     lines = console.export_text().splitlines()

@@ -36,7 +36,7 @@ HANGUP = textwrap.dedent(
     from wumpus_tui.app import make_app
 
     def ready(app):
-        app.session.name = "changed before the hangup"
+        app.current.session = app.session.changed(name="changed before the hangup")
         print("READY", flush=True)
 
     app = make_app(sys.argv[1], examples_dir=None, session=sys.argv[2], handle_signals=True,

@@ -24,8 +24,8 @@ def ready_to_train(folder: Path, explainer: str, condition: str = "explained") -
     """Save a session with all 15 demonstrations given, so opening it trains round 0."""
     store = SessionStore(folder)
     session = store.new_session("Alice", explainer=explainer, condition=condition)
-    session.created_at = FIXED_TIME
-    add_demonstrations(session, 15, 0)
+    session = session.changed(created_at=FIXED_TIME)
+    session = add_demonstrations(session, 15, 0)
     store.save(session)
 
 

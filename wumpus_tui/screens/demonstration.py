@@ -218,6 +218,7 @@ class DemonstrationScreen(Screen[None]):
             session.next_demonstration_id(), status.round, app.clock
         )
         app.record_demonstration(demo)
+        session = app.session
         self.last_demo_id = demo.id
         self.last_outcome = f"{session.game_label(demo.id)}, {self._outcome_words(demo)}. Saved."
         after = session_status(session)
@@ -263,15 +264,11 @@ class DemonstrationScreen(Screen[None]):
 
     def _set_excluded(self, excluded: bool) -> None:
         """Leave the finished game out of learning, or take that back; saved at once."""
-        from wumpus_tui.games import set_excluded
-
         demo = self._last_demo()
         if demo is None:
             return
-        set_excluded(self.app.session, demo.id, excluded)
-        if not self.app.save():
-            set_excluded(self.app.session, demo.id, not excluded)  # not on disk: undo here too
-            return
+        if not self.app.commit(self.app.session.with_excluded(demo.id, excluded)):
+            return  # not on disk: the session held is still the one before
         after = session_status(self.app.session)
         self.round_complete = after.phase not in ("demonstrating", "correcting")
         self._show_counts()

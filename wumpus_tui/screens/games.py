@@ -15,7 +15,7 @@ from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets.option_list import Option
 
-from wumpus_tui.games import GameRow, game_rows, set_excluded, toggle_note
+from wumpus_tui.games import GameRow, game_rows, toggle_note
 from wumpus_tui.widgets.marked_list import MarkedOptionList
 
 INTRO = (
@@ -75,12 +75,10 @@ class GamesScreen(Screen[None]):
         option = games.highlighted_option
         if option is None or option.id is None:
             return
+        demo = self.app.session.demonstration(option.id)
+        if not self.app.commit(self.app.session.with_excluded(demo.id, not demo.excluded)):
+            return  # not on disk: the session held (and shown) is still the one before
         session = self.app.session
-        demo = session.demonstration(option.id)
-        set_excluded(session, demo.id, not demo.excluded)
-        if not self.app.save():
-            set_excluded(session, demo.id, demo.excluded)  # not on disk: undo on screen too
-            return
         row = next(row for row in self.rows() if row.demo_id == demo.id)
         games.set_prompt(games.get_option_index(demo.id), row.text())
         self.query_one("#games-note", Static).update(toggle_note(session, row))

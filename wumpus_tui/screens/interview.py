@@ -84,7 +84,10 @@ class InterviewScreen(Screen[None]):
             return
         answers = self.answers()
         if answers or session.interview is not None:
-            session.interview = Interview(answers=answers, completed_at=None)
+            # Held, not saved: the quit's save that called this writes it.
+            self.app.current.session = session.changed(
+                interview=Interview(answers=answers, completed_at=None)
+            )
 
     def action_next_question(self) -> None:
         """Next question at once (focus moves before the next key is routed), or save after
@@ -106,11 +109,9 @@ class InterviewScreen(Screen[None]):
     def action_save_answers(self) -> None:
         """Store the answers in the session, save, and show the final results."""
         app = self.app
-        before = app.session.interview
-        app.session.interview = Interview(answers=self.answers(), completed_at=app.clock())
-        if not app.save():  # the error is on screen; stay here with every answer typed
-            app.session.interview = before
-            return
+        done = Interview(answers=self.answers(), completed_at=app.clock())
+        if not app.commit(app.session.changed(interview=done)):
+            return  # the error is on screen; stay here with every answer typed
         app.show_phase()
         # A message that stays until read (issue 13): a toast may go by unseen, and the
         # person could not tell whether the answers were kept.

@@ -131,9 +131,7 @@ def test_only_games_a_round_could_have_used_and_did_not_are_named_as_left_out() 
         sys.path.remove(str(examples))
     session = make_examples.two_round_example()
     later = next(d.id for d in session.demonstrations if d.round == 1)
-    session.demonstrations = [
-        d.model_copy(update={"excluded": d.id in ("d001", later)}) for d in session.demonstrations
-    ]
+    session = session.with_excluded("d001", True).with_excluded(later, True)
     assert explanation_context(session, 0).excluded_games == ()
     first = explanation_context(session, 1)
     assert session.game_label(later) not in first.excluded_games

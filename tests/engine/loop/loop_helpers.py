@@ -15,5 +15,5 @@ def naive_session(slip: float = 0.0, *, condition: str = "explained", seed: int 
         world=WorldSettings(slip=slip),
         loop=LoopSettings(episodes=200, seed=seed),
     )
-    session.demonstrations = simulate_demonstrations(session.world.to_config(), "naive", 15, seed)
-    return session
+    demos = simulate_demonstrations(session.world.to_config(), "naive", 15, seed)
+    return session.changed(demonstrations=demos)

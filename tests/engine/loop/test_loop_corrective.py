@@ -110,12 +110,12 @@ def _next_round_after(change: str, seed: int) -> tuple[float, float]:
     """Win rate and mean return of round 1 after `distance_to_monster: change` (exact)."""
     options = RoundOptions(exact_evaluation=True)
     session = run_round(naive_session(0.0, seed=seed), save=lambda _s: None, options=options)
-    session.rounds[0].choice = "correct"
+    session = session.with_round_changes(0, choice="correct")
     belief = apply_recommendation(NAIVE, "distance_to_monster", change)
     new = CorrectiveDemonstrator(belief).demonstrate(
         session.world.to_config(), 5, seed + 1, round_index=1, first_index=15
     )
-    session.demonstrations = [*session.demonstrations, *new]
+    session = session.changed(demonstrations=[*session.demonstrations, *new])
     session = run_round(session, save=lambda _s: None, options=options)
     result = session.rounds[1].evaluation
     assert result is not None

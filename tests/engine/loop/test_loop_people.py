@@ -32,7 +32,9 @@ def _session(slip: float, seed: int, learner: str = "people") -> Session:
         world=WorldSettings(slip=slip),
         loop=LoopSettings(seed=seed, learner=learner),  # type: ignore[arg-type]
     )
-    session.demonstrations = simulate_people(session.world.to_config(), 15, seed, person=PERSON)
+    session = session.changed(
+        demonstrations=simulate_people(session.world.to_config(), 15, seed, person=PERSON)
+    )
     return session
 
 
@@ -62,7 +64,7 @@ def test_a_persons_rounds_learn_what_the_person_shows(slip: float) -> None:
         session = _session(slip, seed)
         for index in range(3):
             if index:
-                session.rounds[-1].choice = "correct"
+                session = session.with_round_changes(-1, choice="correct")
                 new = simulate_people(
                     config,
                     5,
@@ -71,7 +73,7 @@ def test_a_persons_rounds_learn_what_the_person_shows(slip: float) -> None:
                     round=index,
                     first_index=len(session.demonstrations),
                 )
-                session.demonstrations = [*session.demonstrations, *new]
+                session = session.changed(demonstrations=[*session.demonstrations, *new])
             options = RoundOptions(exact_evaluation=True, explain_hidden=False)
             session = run_round(session, save=lambda _s: None, options=options)
             record = session.rounds[-1]

@@ -12,16 +12,18 @@ from loop_helpers import naive_session
 from engine.errors import Cancelled
 from engine.irl import IRLSettings
 from engine.loop.pipeline import (
-    STAGES,
     RoundCancelled,
     RoundOptions,
-    RoundProgress,
     pending_round_index,
+    round_stages,
     run_round,
 )
 from engine.session import Session
 from engine.session.status import session_status
 from engine.simulation import simulate_demonstrations
+from engine.stages import PIPELINE_STAGES, RoundProgress, Stage
+
+STAGES = ("sample", "train", "evaluate", "attribute")
 
 ALL_DONE = ["sampled", "trained", "evaluated", "attributed", "explained"]
 
@@ -53,6 +55,22 @@ def test_saves_after_every_stage_and_leaves_the_input_alone(
     assert session_status(result).phase == "reviewing"
 
 
+def test_round_stages_yields_each_new_session_and_saves_nothing(
+    session: Session, quick: RoundOptions
+) -> None:
+    """The pipeline hands its sessions to its caller (the one writer), one per stage."""
+    before = session.model_dump()
+    yielded = list(round_stages(session, options=quick))
+    assert [list(s.rounds[0].stages_done) for s in yielded] == [ALL_DONE[: i + 1] for i in range(5)]
+    assert session.model_dump() == before and not session.rounds
+    # Each is frozen and shares what did not change: no deep copies.
+    assert all(s.demonstrations[0] is session.demonstrations[0] for s in yielded)
+    with pytest.raises(Exception, match="frozen"):
+        yielded[-1].name = "changed"  # type: ignore[misc]
+    with pytest.raises(Exception, match="frozen"):
+        yielded[-1].rounds[0].rating = 5  # type: ignore[misc]
+
+
 def test_the_round_records_what_it_was_trained_with(session: Session, quick: RoundOptions) -> None:
     record = run_round(session, save=lambda _s: None, options=quick).rounds[0]
     assert record.training_set == [d.id for d in session.demonstrations[:15]]
@@ -60,7 +78,7 @@ def test_the_round_records_what_it_was_trained_with(session: Session, quick: Rou
     pipeline = record.hyperparameters["pipeline"]
     assert pipeline["train_seed"] == record.seed
     assert pipeline["evaluation_episodes"] == session.loop.episodes
-    assert set(pipeline["stage_seconds"]) == set(STAGES)
+    assert set(pipeline["stage_seconds"]) == {*STAGES, "explain"}
     assert len(record.loss_curve) == pipeline["iterations"] >= 1
     assert len(record.state_reward) == 16 * 5
     assert np.asarray(record.policy).shape == (16, 16)
@@ -99,7 +117,7 @@ def test_cancel_between_stages_keeps_the_saved_ones(session: Session, quick: Rou
     with pytest.raises(RoundCancelled) as caught:
         run_round(session, save=save, options=quick, should_stop=lambda: len(save.snapshots) >= 3)
     assert isinstance(caught.value, Cancelled)
-    assert caught.value.stage == "attribute"
+    assert caught.value.stage == Stage.ATTRIBUTE
     assert caught.value.session.rounds[0].stages_done == ALL_DONE[:3]
     assert save.stages == [ALL_DONE[:1], ALL_DONE[:2], ALL_DONE[:3]]
     resumed = FakeSave()
@@ -109,7 +127,7 @@ def test_cancel_between_stages_keeps_the_saved_ones(session: Session, quick: Rou
     copy = pickle.loads(pickle.dumps(caught.value))
     assert (str(copy), copy.stage, copy.session) == (
         str(caught.value),
-        "attribute",
+        Stage.ATTRIBUTE,
         caught.value.session,
     )
 
@@ -126,7 +144,7 @@ def test_cancel_during_training_keeps_the_draw(session: Session) -> None:
 
     with pytest.raises(RoundCancelled) as caught:
         run_round(session, save=save, options=options, should_stop=stop)
-    assert caught.value.stage == "train"
+    assert caught.value.stage == Stage.TRAIN
     assert save.stages == [["sampled"]]
     assert caught.value.session.rounds[0].stages_done == ["sampled"]
 
@@ -139,12 +157,14 @@ def test_progress_events_are_bounded_and_bracket_each_stage(
     assert all(isinstance(e, RoundProgress) for e in events)
     with pytest.raises(dataclasses.FrozenInstanceError):
         events[0].fraction = 0.5  # type: ignore[misc]
-    for stage in STAGES:
+    for stage in PIPELINE_STAGES:
         mine = [e for e in events if e.stage == stage]
         assert mine[0].fraction == 0.0 and mine[-1].fraction == 1.0
-    assert [e.stage for e in events] == sorted((e.stage for e in events), key=STAGES.index)
+    order = sorted((e.stage for e in events), key=PIPELINE_STAGES.index)
+    assert [e.stage for e in events] == order
+    assert all(isinstance(e.stage, Stage) for e in events)
     assert len(events) < 40
-    assert any(e.loss is not None for e in events if e.stage == "train")
+    assert any(e.loss is not None for e in events if e.stage == Stage.TRAIN)
     assert min(e.overall for e in events) >= 0.0 and max(e.overall for e in events) == 1.0
 
 
@@ -161,13 +181,13 @@ def test_a_corrective_round_trains_on_new_plus_sampled(
     session: Session, quick: RoundOptions
 ) -> None:
     session = run_round(session, save=lambda _s: None, options=quick)
-    session.rounds[0].choice = "correct"
+    session = session.with_round_changes(0, choice="correct")
     with pytest.raises(ValueError, match="needs 5 demonstrations"):
         run_round(session, save=lambda _s: None, options=quick)
     new = simulate_demonstrations(
         session.world.to_config(), "optimal", 5, 9, round=1, first_index=15
     )
-    session.demonstrations = [*session.demonstrations, *new]
+    session = session.changed(demonstrations=[*session.demonstrations, *new])
     record = run_round(session, save=lambda _s: None, options=quick).rounds[1]
     assert record.training_set[:5] == [d.id for d in new]
     assert len(record.sampled_ids) == 10 and record.sample_seed is not None
@@ -199,8 +219,8 @@ def test_resume_without_a_saved_network_relearns_with_the_stored_settings(
 ) -> None:
     full = FakeSave()
     finished = run_round(session, save=full, options=quick)
-    after_training = full.snapshots[1].model_copy(deep=True)
-    after_training.rounds[0].reward_network = None  # a file from before networks were kept
+    # A file from before networks were kept:
+    after_training = full.snapshots[1].with_round_changes(0, reward_network=None)
     other = RoundOptions(irl_settings=IRLSettings(max_iterations=3, min_iterations=0))
     result = run_round(after_training, save=FakeSave(), options=other)
     assert result.rounds[0].shap == finished.rounds[0].shap

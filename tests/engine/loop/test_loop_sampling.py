@@ -83,33 +83,41 @@ def test_round_zero_trains_on_the_first_fifteen() -> None:
 def test_a_corrective_round_is_five_new_plus_ten_earlier_and_repeatable() -> None:
     session = naive_session()
     new = simulate_demonstrations(CONFIG, "optimal", 5, 1, round=1, first_index=15)
-    session.demonstrations = [*session.demonstrations, *new]
+    session = session.changed(demonstrations=[*session.demonstrations, *new])
     draw = training_draw(session, 1)
     assert draw.new_ids == tuple(d.id for d in new)
     assert len(draw.sampled_ids) == 10 == len(set(draw.sampled_ids))
     assert set(draw.sampled_ids) <= {d.id for d in session.demonstrations if d.round == 0}
     assert draw.sample_seed == derive_seed(session.loop.seed, 1, "sample")
     # The stored seed repeats the draw exactly.
-    session.rounds = [
-        RoundRecord(index=0),
-        RoundRecord(index=1, sampled_ids=list(draw.sampled_ids), sample_seed=draw.sample_seed),
-    ]
+    session = session.model_copy(
+        update={
+            "rounds": [
+                RoundRecord(index=0),
+                RoundRecord(
+                    index=1, sampled_ids=list(draw.sampled_ids), sample_seed=draw.sample_seed
+                ),
+            ]
+        }
+    )
     assert repeat_draw(session, 1) == draw.sampled_ids
 
 
 def test_counts_are_settings() -> None:
     session = naive_session()
-    session.loop = session.loop.model_copy(
-        update={"corrective_demonstrations": 3, "sampled_demonstrations": 4}
+    session = session.changed(
+        loop=session.loop.model_copy(
+            update={"corrective_demonstrations": 3, "sampled_demonstrations": 4}
+        )
     )
     new = simulate_demonstrations(CONFIG, "optimal", 3, 1, round=1, first_index=15)
-    session.demonstrations = [*session.demonstrations, *new]
+    session = session.changed(demonstrations=[*session.demonstrations, *new])
     draw = training_draw(session, 1)
     assert len(draw.new_ids) == 3 and len(draw.sampled_ids) == 4
 
 
 def test_training_before_all_demonstrations_are_given_is_refused() -> None:
     session = naive_session()
-    session.demonstrations = session.demonstrations[:8]
+    session = session.changed(demonstrations=session.demonstrations[:8])
     with pytest.raises(ValueError, match="needs 15 demonstrations"):
         training_draw(session, 0)

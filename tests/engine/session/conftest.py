@@ -156,7 +156,7 @@ def make_session(
         ids = [d.id for d in (extra or demonstrations[:15])]
         record = make_round(r, ids)
         if r < rounds - 1:
-            record.rating, record.choice = 4, "correct"
+            record = record.model_copy(update={"rating": 4, "choice": "correct"})
         records.append(record)
     return Session(
         id=session_id,
@@ -172,8 +172,10 @@ def make_session(
 def full_session() -> Session:
     """Two rounds, a rating, a choice and an interview: every part of the file used."""
     session = make_session(15, rounds=2)
-    session.rounds[-1].rating = 6
-    session.interview = Interview(answers={"trust": "Mostly."}, completed_at="2025-01-02")
+    session = session.with_round_changes(-1, rating=6)
+    session = session.changed(
+        interview=Interview(answers={"trust": "Mostly."}, completed_at="2025-01-02")
+    )
     return session
 
 

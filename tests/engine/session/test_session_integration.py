@@ -32,8 +32,8 @@ def test_world_settings_mirror_world_config() -> None:
 
 def test_saves_from_several_threads_do_not_collide(store: SessionStore) -> None:
     handle = store.create("Threads")
+    handle.session = handle.session.changed(demonstrations=make_session(15).demonstrations)
     session = handle.session
-    session.demonstrations = make_session(15).demonstrations
     errors: list[BaseException] = []
 
     def save_often() -> None:

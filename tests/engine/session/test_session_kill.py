@@ -54,8 +54,8 @@ demos = SessionStore(sys.argv[1]).load(Path(sys.argv[3])).demonstrations
 while True:
     generation += 1
     kept = demos if generation % 2 else demos[: len(demos) // 2]
-    handle.session.name = f"gen {generation} with {len(kept)}"
-    handle.session.demonstrations = kept
+    handle.session = handle.session.changed(name=f"gen {generation} with {len(kept)}")
+    handle.session = handle.session.changed(demonstrations=kept)
     handle.save()
     if generation == 1:
         print("ready", flush=True)

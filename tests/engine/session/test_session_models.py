@@ -22,7 +22,7 @@ def test_round_trip_save_load_equal(store: SessionStore) -> None:
 
 def test_nan_in_a_loss_curve_survives_the_round_trip(store: SessionStore) -> None:
     session = make_session(15)
-    session.rounds[0].loss_curve = [1.0, float("nan"), float("inf")]
+    session = session.with_round_changes(0, loss_curve=[1.0, float("nan"), float("inf")])
     store.save(session)
     curve = store.load(session.id).rounds[0].loss_curve
     assert curve[0] == 1.0 and curve[1] != curve[1] and curve[2] == float("inf")

@@ -50,7 +50,7 @@ def test_typed_ids_never_leave_the_folder(store: SessionStore, typed: str) -> No
 def test_save_of_a_session_with_a_bad_id_is_impossible(store: SessionStore) -> None:
     session = make_session(3)
     with pytest.raises(ValueError):
-        session.id = "../escape"
+        session = session.changed(id="../escape")
     assert not store.folder.exists()
 
 
@@ -70,11 +70,11 @@ def test_an_explicit_path_is_loaded_and_saved_back_where_it_came_from(
     elsewhere.write_bytes(make_session(15, session_id="mine-000001").to_json_bytes())
     assert store.resolve(str(elsewhere)) == elsewhere
     with store.open(store.resolve(str(elsewhere))) as handle:
-        handle.session.name = "renamed"
+        handle.session = handle.session.changed(name="renamed")
         assert handle.save() == elsewhere
         assert handle.lock.path == elsewhere.with_suffix(".lock")
     session = store.load(elsewhere)
-    session.name = "again"
+    session = session.changed(name="again")
     assert store.save(session) == elsewhere  # back to its origin, not into the folder
     assert not store.folder.exists()
     assert store.load(elsewhere).name == "again"

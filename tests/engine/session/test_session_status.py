@@ -25,7 +25,7 @@ def test_demonstrating() -> None:
 
 def test_counts_are_settings() -> None:
     session = make_session(2, rounds=0)
-    session.loop = LoopSettings(initial_demonstrations=3)
+    session = session.changed(loop=LoopSettings(initial_demonstrations=3))
     assert _status(session)[-1] == "Demonstration 3 of 3"
 
 
@@ -40,9 +40,9 @@ def test_training_until_the_round_is_complete() -> None:
     )
     session.rounds.append(make_round(0, ["d000"], done=False))  # started, interrupted
     assert _status(session)[0] == "training"
-    session.rounds[0].evaluation = make_round(0, ["d000"]).evaluation
+    session = session.with_round_changes(0, evaluation=make_round(0, ["d000"]).evaluation)
     assert _status(session)[0] == "training"  # 'explained' still needs SHAP and explanation
-    session.condition = "none"
+    session = session.changed(condition="none")
     assert _status(session)[0] == "reviewing"  # metrics only: the evaluation is enough
 
 
@@ -55,15 +55,17 @@ def test_reviewing_then_rating() -> None:
         15,
         "Round 0 trained — results not yet reviewed",
     )
-    session.rounds[0].stages_done = [*session.rounds[0].stages_done, "reviewed"]
+    session = session.with_round_changes(
+        0, stages_done=[*session.rounds[0].stages_done, "reviewed"]
+    )
     assert _status(session)[::4] == ("rating", "Round 0 reviewed — waiting for your rating")
-    session.rounds[0].rating = 5
+    session = session.with_round_changes(0, rating=5)
     assert _status(session)[-1] == "Round 0 rated 5 of 7 — choose: correct or finish"
 
 
 def test_correct_leads_to_the_next_rounds_demonstrations() -> None:
     session = make_session(15, rounds=1)
-    session.rounds[0].rating, session.rounds[0].choice = 3, "correct"
+    session = session.with_round_changes(0, rating=3, choice="correct")
     assert _status(session) == (
         "correcting",
         1,
@@ -71,7 +73,9 @@ def test_correct_leads_to_the_next_rounds_demonstrations() -> None:
         5,
         "Round 1: corrective demonstration 1 of 5",
     )
-    session.demonstrations += [make_demo(15 + k, round=1) for k in range(5)]
+    session = session.changed(
+        demonstrations=[*session.demonstrations, *(make_demo(15 + k, round=1) for k in range(5))]
+    )
     assert _status(session)[:4] == ("training", 1, 5, 5)
 
 
@@ -83,13 +87,13 @@ def test_later_rounds() -> None:
 
 def test_finished_by_choice_or_interview() -> None:
     session = make_session(15, rounds=2)
-    session.rounds[1].rating, session.rounds[1].choice = 6, "finish"
+    session = session.with_round_changes(1, rating=6, choice="finish")
     assert _status(session)[:2] == ("finished", 1)
     assert _status(session)[-1] == "Finished after 2 rounds — closing questions not answered"
-    session.interview = Interview(answers={}, completed_at="2026-12-13T22:00:00Z")
+    session = session.changed(interview=Interview(answers={}, completed_at="2026-12-13T22:00:00Z"))
     assert _status(session)[-1] == "Finished after 2 rounds"
     early = make_session(4, rounds=0)
-    early.interview = Interview(answers={"improve": "More time."})  # a quit mid-interview
+    early = early.changed(interview=Interview(answers={"improve": "More time."}))  # quit mid-way
     assert _status(early)[0] == "finished"
     assert session_status(early).interview_done is False
     assert _status(early)[-1] == "Finished after 1 round — closing questions not answered"
@@ -97,9 +101,9 @@ def test_finished_by_choice_or_interview() -> None:
 
 def test_excluded_games_do_not_count_and_a_round_needs_a_won_game() -> None:
     session = make_session(15, rounds=0)
-    session.demonstrations = [
-        d.model_copy(update={"outcome": "eaten"}) for d in session.demonstrations
-    ]
+    session = session.changed(
+        demonstrations=[d.model_copy(update={"outcome": "eaten"}) for d in session.demonstrations]
+    )
     status = session_status(session)
     assert (status.phase, status.demonstrations_needed, status.needs_a_win) == (
         "demonstrating",
@@ -107,12 +111,14 @@ def test_excluded_games_do_not_count_and_a_round_needs_a_won_game() -> None:
         True,
     )
     assert status.describe() == "Demonstration 16 of 16 (one that reaches the goal)"
-    session.demonstrations = [
-        *session.demonstrations[:-1],
-        session.demonstrations[-1].model_copy(update={"outcome": "goal", "excluded": True}),
-    ]
+    session = session.changed(
+        demonstrations=[
+            *session.demonstrations[:-1],
+            session.demonstrations[-1].model_copy(update={"outcome": "goal", "excluded": True}),
+        ]
+    )
     status = session_status(session)
     assert (status.demonstrations_given, status.excluded, status.needs_a_win) == (14, 1, False)
     assert status.describe() == "Demonstration 15 of 15"
-    session.demonstrations.append(make_demo(15, outcome="goal"))
+    session = session.with_demonstration(make_demo(15, outcome="goal"))
     assert session_status(session).phase == "training"

@@ -118,8 +118,10 @@ def test_api_keys_never_enter_the_file(store: SessionStore, monkeypatch) -> None
     leaked = explanation.checks[0].model_copy(
         update={"message": f"401 for key {key}; as the service logged it: {key.lower()}"}
     )
-    session.rounds[0].explanation = explanation.model_copy(update={"checks": (leaked,)})
-    session.name = 'named sk-also/fake"key'
+    session = session.with_round_changes(
+        0, explanation=explanation.model_copy(update={"checks": (leaked,)})
+    )
+    session = session.changed(name='named sk-also/fake"key')
     path = store.save(session)
     data = path.read_bytes()
     assert key.encode() not in data and b"sk-also" not in data
