@@ -16,6 +16,7 @@ from __future__ import annotations
 import re
 import unicodedata
 from functools import cache
+from typing import Any
 
 _BIDI_CONTROLS = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
 """Arabic letter mark, LRM/RLM, the embeddings and overrides, and the isolates."""
@@ -90,3 +91,31 @@ def matching_text(text: str) -> str:
 def _format_characters() -> dict[int, None]:
     """A `str.translate` table deleting every format character (category Cf), built once."""
     return {code: None for code in range(0x110000) if unicodedata.category(chr(code)) == "Cf"}
+
+
+_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def holds_lone_surrogate(value: Any, *, max_depth: int | None = None) -> bool:
+    """True if any string (or key) in a JSON-like value holds a lone surrogate.
+
+    Why (issue 7): `json` turns a `\\ud800` escape into a str that loads into any plain str
+    field but can never be written as UTF-8, so every later save would fail. The one walker
+    for session files (`engine.session.codec`) and free-form fields (`check_plain_json`).
+    With `max_depth`, a value nested deeper raises ValueError (a deep one breaks every later
+    deep copy). Iterative, so a hostile file cannot exhaust the stack here either.
+    """
+    stack: list[tuple[Any, int]] = [(value, 0)]
+    while stack:
+        item, depth = stack.pop()
+        if max_depth is not None and depth > max_depth:
+            raise ValueError(f"is nested more than {max_depth} levels deep")
+        if isinstance(item, str):
+            if _LONE_SURROGATE.search(item):
+                return True
+        elif isinstance(item, dict):
+            stack.extend((key, depth + 1) for key in item)
+            stack.extend((child, depth + 1) for child in item.values())
+        elif isinstance(item, (list, tuple)):
+            stack.extend((child, depth + 1) for child in item)
+    return False

@@ -8,20 +8,19 @@ line on stderr, never a traceback: exit code 2 for usage errors, 1 for failures.
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import sys
 import threading
 from collections.abc import Sequence
 from pathlib import Path
 
+# Shared with cli_commands.py; kept importable from here (`wumpus_tui.cli.UsageError`).
+from wumpus_tui.cli_support import UsageError, explainer_settings
+from wumpus_tui.cli_support import package_version as _version
+
 PROG = "wumpus-tui"
 CONDITIONS = ("explained", "shap-only", "none")
 EXPLAINERS = ("offline", "gemini", "openai")
-
-
-class UsageError(Exception):
-    """A bad combination of arguments found after parsing (exit code 2)."""
 
 
 class Terminated(KeyboardInterrupt):
@@ -32,16 +31,6 @@ def _on_sigterm(signum: int, frame: object) -> None:
     """Turn SIGTERM into `Terminated`, so a killed experiment stops its workers and leaves
     no orphan processes (the default action would end only this process)."""
     raise Terminated()
-
-
-def _version() -> str:
-    """The installed package's version, without importing the engine."""
-    try:
-        from importlib.metadata import version
-
-        return version("wumpus-tui")
-    except Exception:  # not installed (a bare checkout): fall back to the source
-        return "0.1.0"
 
 
 SESSIONS_DIR_HELP = "the sessions folder (default: $WUMPUS_TUI_SESSIONS_DIR or the user data dir)"
@@ -218,18 +207,6 @@ def build_parser() -> argparse.ArgumentParser:
 
     _add_sessions_dir(add_export_parser(commands), top=False)
     return parser
-
-
-def explainer_settings(choice: str | None):  # -> ExplainerSettings (imported lazily)
-    """The explainer settings from the environment, with a command-line choice on top."""
-    from dataclasses import replace
-
-    from engine.explanation import ExplainerSettings
-
-    # A choice on the command line wins over WUMPUS_TUI_EXPLAINER, even a malformed one.
-    environ = {**os.environ, "WUMPUS_TUI_EXPLAINER": choice} if choice else os.environ
-    settings = ExplainerSettings.from_env(environ)
-    return replace(settings, explainer=choice) if choice else settings
 
 
 SESSIONS_HINT = "To see your sessions and their ids, run: wumpus-tui sessions"

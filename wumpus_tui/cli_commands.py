@@ -17,7 +17,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
-from wumpus_tui.cli import UsageError, explainer_settings
+from wumpus_tui.cli_support import UsageError, explainer_settings, package_version
 
 
 class StderrProgress:
@@ -79,11 +79,8 @@ def _usable_explainer(choice: str | None, condition: str = "explained") -> Any:
     """The explainer settings, refusing before any work an LLM that cannot possibly answer
     (Gemini with no key): every round would fall back to the offline text, silently."""
     settings = explainer_settings(choice)
-    if condition == "explained" and settings.explainer == "gemini" and not settings.gemini_api_key:
-        raise UsageError(
-            "the gemini explainer needs a key: set GEMINI_API_KEY or GOOGLE_API_KEY "
-            "(or use --explainer offline)"
-        )
+    if condition == "explained" and settings.missing_key is not None:
+        raise UsageError(f"{settings.missing_key} (or use --explainer offline)")
     return settings
 
 
@@ -111,52 +108,40 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     Several `--condition`s run one after another on the same seeds, each printed as its own
     table, then the paired difference of the first and each other one with its interval.
     """
+    from engine.errors import SettingError
     from engine.loop.experiment import ExperimentSettings, run_experiment
     from engine.loop.report import format_comparison, format_table, write_violin_plots
     from engine.session.errors import printable
 
     _print_anything()
 
-    if args.rounds < 0:
-        raise UsageError(f"--rounds must be 0 or more, got {args.rounds}")
     if args.exact and args.episodes is not None:
         raise UsageError("--exact evaluates every possible game exactly; drop --episodes")
     args.episodes = 1000 if args.episodes is None else args.episodes
-    if args.episodes < 1:
-        raise UsageError(f"--episodes must be 1 or more, got {args.episodes}")
-    if args.workers < 1:
-        raise UsageError(f"--workers must be 1 or more, got {args.workers}")
-    if any(not 0.0 <= s <= 1.0 for s in args.slip):
-        raise UsageError(f"--slip levels must be between 0 and 1, got {args.slip}")
-    if any(seed < 0 for seed in [args.seed, *(args.seeds or ())]):
-        raise UsageError("seeds must be whole numbers 0 or more")
-    for flag, weight in (
-        ("--failure-weight", args.failure_weight),
-        ("--recency-weight", args.recency_weight),
-    ):
-        if not (0.0 <= weight <= 1000.0):
-            raise UsageError(f"{flag} must be a number from 0 to 1000, got {weight}")
-    conditions = tuple(dict.fromkeys(args.condition))
+    seeds = tuple(dict.fromkeys(args.seeds)) if args.seeds else (args.seed,)
     sessions_dir = getattr(args, "sessions_dir", None)
+    try:  # the settings check themselves; a bad one is said with its flag
+        base = ExperimentSettings(
+            slips=tuple(dict.fromkeys(args.slip)),
+            rounds=args.rounds,
+            seeds=seeds,
+            episodes=args.episodes,
+            exact_evaluation=args.exact,
+            sessions_dir=sessions_dir,
+            workers=args.workers,
+            sampling=args.sampling,
+            learner=args.learner,
+            failure_weight=args.failure_weight,
+            recency_weight=args.recency_weight,
+        )
+    except SettingError as error:
+        raise UsageError(f"{_flag_of(error.field, args)} {error.problem}") from None
+    conditions = tuple(dict.fromkeys(args.condition))
     for flag, folder in (("--plots", args.plots), ("--sessions-dir", sessions_dir)):
         _writable_folder(flag, folder)  # before the run: a long run must not end in a typo
     explained = "explained" in conditions
     explainer = _usable_explainer(args.explainer, "explained" if explained else "none")
-    seeds = tuple(dict.fromkeys(args.seeds)) if args.seeds else (args.seed,)
-    base = ExperimentSettings(
-        slips=tuple(dict.fromkeys(args.slip)),
-        rounds=args.rounds,
-        seeds=seeds,
-        episodes=args.episodes,
-        explainer=explainer.explainer,
-        exact_evaluation=args.exact,
-        sessions_dir=sessions_dir,
-        workers=args.workers,
-        sampling=args.sampling,
-        learner=args.learner,
-        failure_weight=args.failure_weight,
-        recency_weight=args.recency_weight,
-    )
+    base = replace(base, explainer=explainer.explainer)
     started = time.perf_counter()
     per_run = len(base.slips) * len(seeds) * (args.rounds + 1)
     progress = StderrProgress(per_run * len(conditions))
@@ -174,7 +159,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         print(f"wumpus-tui: warning: {note}", file=sys.stderr)
     if args.json:
         safe = [{k: _json_safe(v) for k, v in row.items()} for row in rows]
-        out = {"rows": safe, "seconds": seconds, "version": _package_version()}
+        out = {"rows": safe, "seconds": seconds, "version": package_version()}
         print(json.dumps(out, allow_nan=False))
     else:
         games = "exact evaluation" if args.exact else f"{args.episodes} episodes"
@@ -207,11 +192,13 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def _package_version() -> str:
-    """The program's version, for result files that describe themselves."""
-    from wumpus_tui.cli import _version
-
-    return _version()
+def _flag_of(field: str, args: argparse.Namespace) -> str:
+    """The `experiment` flag that sets the `ExperimentSettings` field `field`."""
+    if field == "seeds":
+        return "--seeds" if args.seeds else "--seed"
+    if field == "slips":
+        return "--slip"
+    return "--" + field.replace("_", "-")
 
 
 def _writable_folder(flag: str, folder: Path | None) -> None:

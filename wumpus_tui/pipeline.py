@@ -7,7 +7,6 @@ a fake runner, or the real one with small settings, through `make_app(round_runn
 
 from __future__ import annotations
 
-import dataclasses
 import os
 from collections.abc import Callable
 from typing import Any, Protocol
@@ -43,15 +42,12 @@ class RoundRunner(Protocol):
 def session_explainer_settings(session: Session, settings: Any) -> Any:
     """The explainer settings for `session`: its chosen backend, keys and models from `settings`.
 
-    `settings` None reads the environment (DESIGN §8), as the CLI would.
+    `settings` None reads the environment (DESIGN §8), as the CLI would; the session's
+    backend wins over WUMPUS_TUI_EXPLAINER. Raises ValueError for a bad variable.
     """
-    from engine.explanation import ExplainerSettings
+    from engine.explanation import resolve_explainer_settings
 
-    if settings is None:
-        settings = ExplainerSettings.from_env(os.environ)
-    if session.explainer != settings.explainer:
-        settings = dataclasses.replace(settings, explainer=session.explainer)
-    return settings
+    return resolve_explainer_settings(session.explainer, os.environ, base=settings)
 
 
 def round_sends_data_away(session: Session, settings: Any) -> bool:

@@ -17,7 +17,7 @@ from engine.explanation.context import ExplanationContext, build_manual, build_p
 from engine.explanation.factory import make_explainer
 from engine.explanation.offline import OFFLINE_MODEL, OfflineExplainer, offline_explanation
 from engine.explanation.prompts import load_template, read_prompt
-from engine.explanation.settings import ApiKey, ExplainerSettings
+from engine.explanation.settings import ApiKey, ExplainerSettings, resolve_explainer_settings
 from engine.explanation.types import Check, Explanation, Recommendation
 
 __all__ = [
@@ -43,4 +43,5 @@ __all__ = [
     "measure_consistency",
     "offline_explanation",
     "read_prompt",
+    "resolve_explainer_settings",
 ]

@@ -1,13 +1,15 @@
 """Which explainer to use and how to reach it, read from the environment (DESIGN §8).
 
 One frozen record, so the CLI, the TUI and the consistency test configure explainers the same
-way; API keys are wrapped so that no repr, str, log line or JSON dump can show them.
+way; API keys are wrapped so that no repr, str, log line or JSON dump can show them. One
+function, `resolve_explainer_settings`, decides which explainer a caller gets.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, get_args
 
 from engine.explanation.types import Backend
@@ -132,6 +134,17 @@ class ExplainerSettings:
         return OFFLINE_MODEL
 
     @property
+    def missing_key(self) -> str | None:
+        """Why the chosen explainer cannot possibly answer (Gemini without a key), or None.
+
+        Why: such an explainer falls back to the offline text on every round; a caller that
+        runs many rounds unattended (the CLI) refuses it before any work instead.
+        """
+        if self.explainer == "gemini" and self.gemini_api_key is None:
+            return "the gemini explainer needs a key: set GEMINI_API_KEY or GOOGLE_API_KEY"
+        return None
+
+    @property
     def sends_data_away(self) -> bool:
         """True when explanations go to a service (the UI must say so while it does)."""
         return self.explainer != "offline"
@@ -173,6 +186,34 @@ class ExplainerSettings:
             temperature=_number(environ, "WUMPUS_TUI_LLM_TEMPERATURE", float),
             seed=_number(environ, "WUMPUS_TUI_LLM_SEED", int),
         )
+
+
+def resolve_explainer_settings(
+    choice: str | None = None,
+    environ: Mapping[str, str] | None = None,
+    *,
+    base: ExplainerSettings | None = None,
+) -> ExplainerSettings:
+    """The explainer settings to use: the backend `choice` on top of `base`, or of the
+    settings read from `environ` (None: this process's environment).
+
+    The one place that decides the explainer: the app (a session's backend), the CLI (its
+    `--explainer`) and the experiment all call it. `choice` None keeps the backend of `base`
+    or of WUMPUS_TUI_EXPLAINER; a choice wins over WUMPUS_TUI_EXPLAINER, even a malformed
+    one. Raises ValueError naming the problem: a choice that is no backend, or a bad
+    variable (WUMPUS_TUI_LLM_TIMEOUT=soon). Never checks keys (see `missing_key`).
+    """
+    backends = get_args(Backend)
+    if choice is not None and choice not in backends:
+        raise ValueError(f"the explainer must be one of {', '.join(backends)}, got {choice!r}")
+    if base is None:
+        environ = os.environ if environ is None else environ
+        if choice is not None:
+            environ = {**environ, "WUMPUS_TUI_EXPLAINER": choice}
+        base = ExplainerSettings.from_env(environ)
+    if choice is None or base.explainer == choice:
+        return base
+    return replace(base, explainer=choice)  # type: ignore[arg-type]
 
 
 def _number(environ: Mapping[str, str], name: str, kind: type) -> Any:

@@ -12,16 +12,18 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, get_args
 
+from engine.errors import SettingError
 from engine.explanation.types import Backend
 from engine.loop.corrective import CorrectiveDemonstrator
 from engine.loop.pipeline import RoundOptions, RoundProgress, run_round
 from engine.loop.sampling import derive_seed
 from engine.loop.weights import FAILURE_WEIGHT, RECENCY_WEIGHT
 from engine.session.models import (
+    MAX_EPISODES,
     Condition,
     Learner,
     LoopSettings,
@@ -93,27 +95,47 @@ class ExperimentSettings:
     recency_weight: float = RECENCY_WEIGHT
 
     def __post_init__(self) -> None:
-        """Reject settings that would run nothing or fail midway (why: runs are long)."""
+        """Reject settings that would run nothing or fail midway (why: runs are long).
+
+        Raises `SettingError` (a ValueError) naming the field; the CLI names its flag instead.
+        """
         if not self.slips:
-            raise ValueError("give at least one slip level")
+            raise SettingError("slips", "needs at least one slip level")
         if any(not 0.0 <= s <= 1.0 for s in self.slips):
-            raise ValueError(f"slip levels must be between 0 and 1, got {list(self.slips)}")
+            raise SettingError("slips", f"must be between 0 and 1, got {list(self.slips)}")
         if not self.seeds:
-            raise ValueError("give at least one seed")
+            raise SettingError("seeds", "needs at least one seed")
         if any(seed < 0 for seed in self.seeds):
-            raise ValueError(f"seeds must be whole numbers >= 0, got {list(self.seeds)}")
-        if self.rounds < 0:
-            raise ValueError(f"rounds must be >= 0, got {self.rounds}")
-        if self.episodes < 1:
-            raise ValueError(f"episodes must be >= 1, got {self.episodes}")
-        if self.workers < 1:
-            raise ValueError(f"workers must be >= 1, got {self.workers}")
-        if self.learner not in ("people", "paper"):
-            raise ValueError(f"learner must be 'people' or 'paper', got {self.learner!r}")
+            raise SettingError("seeds", f"must be whole numbers 0 or more, got {list(self.seeds)}")
+        for name in ("rounds", "sampled_demonstrations"):
+            _check_count(self, name, 0)
+        for name in ("episodes", "workers", "initial_demonstrations", "corrective_demonstrations"):
+            _check_count(self, name, 1)
+        if self.episodes > MAX_EPISODES:
+            raise SettingError("episodes", f"must be {MAX_EPISODES} or fewer, got {self.episodes}")
+        for name, allowed in (
+            ("condition", get_args(Condition)),
+            ("explainer", get_args(Backend)),
+            ("learner", get_args(Learner)),
+            ("sampling", get_args(Sampling)),
+        ):
+            value = getattr(self, name)
+            if value not in allowed:
+                words = ", ".join(repr(a) for a in allowed)
+                raise SettingError(name, f"must be one of {words}, got {value!r}")
         for name in ("failure_weight", "recency_weight"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1000.0:
-                raise ValueError(f"{name} must be a number from 0 to 1000, got {value!r}")
+                raise SettingError(name, f"must be a number from 0 to 1000, got {value!r}")
+
+
+def _check_count(settings: ExperimentSettings, name: str, least: int) -> None:
+    """Raise `SettingError` unless the field `name` is a whole number of at least `least`."""
+    value = getattr(settings, name)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise SettingError(name, f"must be a whole number, got {value!r}")
+    if value < least:
+        raise SettingError(name, f"must be {least} or more, got {value}")
 
 
 @dataclass(frozen=True)
@@ -126,6 +148,11 @@ class ExperimentProgress:
     rounds: int
     event: RoundProgress | None
     finished: bool = False
+
+    def worth_sending(self) -> bool:
+        """Whether a worker process sends this event on: a round's end always, a stage's
+        only at its start and end (why: the queue is a pipe; thousands of events slow it)."""
+        return self.finished or self.event is None or self.event.fraction in (0.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -141,13 +168,13 @@ ProgressCallback = Callable[[ExperimentProgress], None]
 
 
 def _explainer(backend: Backend) -> Any:
-    """The explainer of `backend`, its settings read from this process's environment."""
-    from engine.explanation import ExplainerSettings, make_explainer
+    """The explainer of `backend`, its settings read from this process's environment.
 
-    # The experiment's own choice wins over WUMPUS_TUI_EXPLAINER (even a malformed one).
-    environ = {**os.environ, "WUMPUS_TUI_EXPLAINER": backend}
-    settings = replace(ExplainerSettings.from_env(environ), explainer=backend)
-    return make_explainer(settings)
+    The experiment's own choice wins over WUMPUS_TUI_EXPLAINER (even a malformed one).
+    """
+    from engine.explanation import make_explainer, resolve_explainer_settings
+
+    return make_explainer(resolve_explainer_settings(backend, os.environ))
 
 
 def round_row(slip: float, seed: int, session: Session, index: int) -> dict[str, Any]:
@@ -297,9 +324,17 @@ def run_experiment(
         for slip, seed in jobs:
             results[(slip, seed)] = simulate_session(settings, slip, seed, progress)
     else:
-        from engine.loop.parallel import run_in_processes
+        from engine.loop.parallel import run_in_processes, warm_up
 
-        results = run_in_processes(settings, jobs, workers, progress)
+        done = run_in_processes(
+            simulate_session,
+            [(settings, slip, seed) for slip, seed in jobs],
+            workers,
+            progress,
+            forward=ExperimentProgress.worth_sending,
+            warm_up=lambda: warm_up(settings.slips[0], settings.irl_settings),
+        )
+        results = dict(zip(jobs, done, strict=True))
     rows = sorted(
         (row for rows_, _ in results.values() for row in rows_),
         key=lambda r: (r["slip"], r["seed"], r["round"]),

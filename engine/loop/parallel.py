@@ -1,11 +1,13 @@
-"""Simulated sessions in parallel processes, for `run_experiment` (both cores of this machine).
+"""Jobs in parallel processes (both cores of this machine): `run_experiment`'s sessions.
 
+Generic: the caller passes the job function (`simulate_session`) and its arguments, so this
+module knows nothing of experiments and the experiment imports it, never the reverse.
 Workers are forked once the heavy imports are warm (`warm_up`), so torch is imported and its
 first-call costs are paid once, not once per process. An interrupt is the parent's alone:
-workers ignore Ctrl+C, the parent sets a stop event that every running round checks between
-learning iterations, cancels the jobs not started, and reads the progress queue until the
+workers ignore Ctrl+C, the parent sets a stop event that every running job checks (a round:
+between learning iterations), cancels the jobs not started, and reads the progress queue until the
 workers are idle (a worker blocked on a full queue would never see the stop). What a stopped
-session saved before stays saved.
+job saved before stays saved.
 """
 
 from __future__ import annotations
@@ -18,45 +20,47 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from engine.errors import Cancelled
-from engine.loop.experiment import (
-    ExperimentProgress,
-    ExperimentSettings,
-    ProgressCallback,
-    simulate_session,
-)
-from engine.session.models import Session
 
-Results = dict[tuple[float, int], tuple[list, Session]]
+if TYPE_CHECKING:
+    from engine.irl import IRLSettings
+
+Result = TypeVar("Result")
+ProgressCallback = Callable[[Any], None]
+"""Receives the progress events a job reports (in the parent process)."""
+EventFilter = Callable[[Any], bool]
+"""Whether a worker sends an event to the parent (the rest are dropped: the queue is a pipe)."""
 
 _worker_events: Any = None
 """In a worker process only: the queue its progress events go to (set by `_init_worker`)."""
 _worker_stop: Any = None
-"""In a worker process only: the event the parent sets to stop every session."""
+"""In a worker process only: the event the parent sets to stop every job."""
+_worker_forward: EventFilter | None = None
+"""In a worker process only: which progress events are sent to the parent (None: all)."""
 
 STOP_GRACE_SECONDS = 10.0
 """How long an interrupted run waits for its workers to stop before it kills them."""
 
 
-def _init_worker(events: Any, stop: Any) -> None:
+def _init_worker(events: Any, stop: Any, forward: EventFilter | None) -> None:
     """Worker start-up: one torch/BLAS thread per process (two processes share two cores).
 
     Ctrl+C reaches every process of the terminal's group; workers ignore it and stop when
     the parent sets `stop` instead, so the parent alone decides, and no worker goes on to
     its next job (or blocks on a queue nobody reads) after an interrupt.
     """
-    global _worker_events, _worker_stop
+    global _worker_events, _worker_stop, _worker_forward
     # A group-wide SIGTERM (a supervisor stopping the job) is the parent's to handle too: it
     # stops the workers through `stop`, and kills them after the grace period.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     _die_with_parent()
-    _worker_events, _worker_stop = events, stop
+    _worker_events, _worker_stop, _worker_forward = events, stop, forward
     os.environ["OMP_NUM_THREADS"] = "1"
     if "torch" in sys.modules:
         sys.modules["torch"].set_num_threads(1)
@@ -67,28 +71,27 @@ def _init_worker(events: Any, stop: Any) -> None:
         threadpool_limits(limits=1)
 
 
-def _worker_progress(event: ExperimentProgress) -> None:
-    """Send a progress event to the parent (round ends always, stage events best effort)."""
-    if _worker_events is not None and (
-        event.finished or event.event is None or event.event.fraction in (0.0, 1.0)
-    ):
+def _worker_progress(event: Any) -> None:
+    """Send a progress event to the parent, if the caller's filter keeps it."""
+    if _worker_events is not None and (_worker_forward is None or _worker_forward(event)):
         _worker_events.put(event)
 
 
-def _run_job(settings: ExperimentSettings, slip: float, seed: int) -> tuple[list, Session]:
-    """A worker's job: one simulated session (pickled back: JSON would turn NaN into null)."""
+def _run_job(job: Callable[..., Result], args: tuple[Any, ...]) -> Result:
+    """A worker's job: `job(*args, progress=..., should_stop=...)`, its result pickled back."""
     stop = _worker_stop.is_set if _worker_stop is not None else None
     try:
-        return simulate_session(settings, slip, seed, _worker_progress, stop)
-    except Cancelled as error:  # the parent needs the fact, not the session snapshot
+        return job(*args, progress=_worker_progress, should_stop=stop)
+    except Cancelled as error:  # the parent needs the fact, not what the job held
         raise Cancelled(str(error)) from None
 
 
-def warm_up(settings: ExperimentSettings) -> None:
-    """Import torch and pay its first-call costs once, before forking the workers.
+def warm_up(slip: float, irl_settings: IRLSettings | None = None) -> None:
+    """Import torch and pay its first-call costs once, before forking workers that learn.
 
     Why: a forked child inherits the warm interpreter; otherwise each worker spends seconds
-    importing torch and running its first slow iterations.
+    importing torch and running its first slow iterations. A job that learns rewards passes
+    this (with its slip and learner settings) as `run_in_processes(..., warm_up=...)`.
     """
     import torch
 
@@ -97,9 +100,9 @@ def warm_up(settings: ExperimentSettings) -> None:
     from engine.world import WorldConfig
 
     torch.set_num_threads(1)
-    config = WorldConfig(slip=settings.slips[0])
+    config = WorldConfig(slip=slip)
     demos = simulate_demonstrations(config, "naive", 2, 0)
-    base = settings.irl_settings or IRLSettings()
+    base = irl_settings or IRLSettings()
     tiny = replace(base, max_iterations=3, min_iterations=0)
     learn_reward(config, demos, seed=0, settings=tiny)
 
@@ -139,13 +142,15 @@ def _context() -> Any:
 
 
 @contextlib.contextmanager
-def _pool(workers: int, context: Any, events: Any, stop: Any) -> Iterator[ProcessPoolExecutor]:
+def _pool(
+    workers: int, context: Any, events: Any, stop: Any, forward: EventFilter | None
+) -> Iterator[ProcessPoolExecutor]:
     """A process pool whose workers report to `events` and stop when `stop` is set."""
     pool = ProcessPoolExecutor(
         max_workers=workers,
         mp_context=context,
         initializer=_init_worker,
-        initargs=(events, stop),
+        initargs=(events, stop, forward),
     )
     try:
         yield pool
@@ -154,8 +159,8 @@ def _pool(workers: int, context: Any, events: Any, stop: Any) -> Iterator[Proces
 
 
 def _collect(
-    futures: dict[Any, tuple[float, int]],
-    results: Results,
+    futures: dict[Any, int],
+    results: dict[int, Any],
     events: Any,
     progress: ProgressCallback | None,
 ) -> None:
@@ -170,7 +175,7 @@ def _collect(
 
 
 def _stop_workers(
-    pool: ProcessPoolExecutor, futures: dict[Any, tuple[float, int]], events: Any, stop: Any
+    pool: ProcessPoolExecutor, futures: dict[Any, int], events: Any, stop: Any
 ) -> None:
     """Cancel the jobs not started, ask the running ones to stop, and wait for them while
     reading their queue; kill any still running after `STOP_GRACE_SECONDS`.
@@ -208,29 +213,37 @@ def _drain(events: Any, progress: ProgressCallback | None) -> None:
 
 
 def run_in_processes(
-    settings: ExperimentSettings,
-    jobs: Sequence[tuple[float, int]],
+    job: Callable[..., Result],
+    jobs: Sequence[tuple[Any, ...]],
     workers: int,
     progress: ProgressCallback | None,
-) -> Results:
-    """Run every (slip, seed) job in `workers` processes; results by job.
+    *,
+    forward: EventFilter | None = None,
+    warm_up: Callable[[], object] | None = None,
+) -> list[Result]:
+    """Run `job(*args, progress=..., should_stop=...)` for every `args` in `jobs` in `workers`
+    processes; the results in the order of `jobs`.
 
-    On any exception here (Ctrl+C, SIGTERM turned into one by the CLI, a failed job) the
-    workers are stopped before it propagates, and none is left behind.
+    `job` must be a module-level function (workers receive it pickled by name), and stop at
+    its next check once `should_stop()` is true. Its progress events reach `progress` in this
+    process, those `forward` keeps (None: all). `warm_up` runs here once before the workers
+    fork (only under fork: only forked children inherit a warm interpreter). On any exception
+    here (Ctrl+C, SIGTERM turned into one by the CLI, a failed job) the workers are stopped
+    before it propagates, and none is left behind.
     """
     context = _context()
-    if context.get_start_method() == "fork":  # only forked children inherit a warm interpreter
-        warm_up(settings)
+    if warm_up is not None and context.get_start_method() == "fork":
+        warm_up()
     events, stop = context.SimpleQueue(), context.Event()
-    results: Results = {}
-    futures: dict[Any, tuple[float, int]] = {}
-    with _pool(workers, context, events, stop) as pool:
+    results: dict[int, Result] = {}
+    futures: dict[Any, int] = {}
+    with _pool(workers, context, events, stop, forward) as pool:
         try:
             with _interrupts_held():  # the first submit starts the workers
-                for slip, seed in jobs:
-                    futures[pool.submit(_run_job, settings, slip, seed)] = (slip, seed)
+                for number, args in enumerate(jobs):
+                    futures[pool.submit(_run_job, job, tuple(args))] = number
             _collect(futures, results, events, progress)
         except BaseException:
             _stop_workers(pool, futures, events, stop)
             raise
-    return results
+    return [results[number] for number in range(len(jobs))]

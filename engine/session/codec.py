@@ -19,30 +19,9 @@ from engine.session.migration import migrate
 from engine.session.models import Session
 from engine.session.redaction import redact_secrets
 from engine.session.validation import to_session_error
+from engine.text_safety import holds_lone_surrogate
 
 _SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F][0-9a-fA-F]{2}")
-_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
-
-
-def _holds_lone_surrogate(value: object) -> bool:
-    """True if any string (or key) in parsed JSON holds a lone surrogate.
-
-    Why (issue 7): `json` turns a `\\ud800` escape into a str that loads into any plain str
-    field but can never be written as UTF-8, so every later save would fail. Iterative: the
-    value may be nested as deep as `json` allows.
-    """
-    stack = [value]
-    while stack:
-        item = stack.pop()
-        if isinstance(item, str):
-            if _LONE_SURROGATE.search(item):
-                return True
-        elif isinstance(item, dict):
-            stack.extend(item)
-            stack.extend(item.values())
-        elif isinstance(item, list):
-            stack.extend(item)
-    return False
 
 
 def decode_session(data: bytes, path: Path | str | None = None) -> Session:
@@ -72,7 +51,7 @@ def decode_session(data: bytes, path: Path | str | None = None) -> Session:
         raise SessionError(
             "the file holds a number far too long to read (over 4300 digits)", path=path
         ) from error
-    if _SURROGATE_ESCAPE.search(text) and _holds_lone_surrogate(raw):
+    if _SURROGATE_ESCAPE.search(text) and holds_lone_surrogate(raw):
         raise SessionError(
             "the file holds text that is not valid Unicode (a lone surrogate \\udXXX escape)",
             path=path,

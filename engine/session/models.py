@@ -8,7 +8,6 @@ Cross-field rules (unique ids, cells inside the map, policy shape) live in `vali
 from __future__ import annotations
 
 import json
-import re
 import unicodedata
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -20,7 +19,7 @@ from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Backend, Explanation
 from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
-from engine.text_safety import safe_text
+from engine.text_safety import holds_lone_surrogate, safe_text
 
 if TYPE_CHECKING:
     from engine.world import WorldConfig
@@ -51,8 +50,6 @@ file asking for 10**9 steps hung every evaluation of it)."""
 MAX_EPISODES = 1_000_000
 """Most evaluation episodes a session may ask for (10**12 ran out of memory)."""
 
-_MAP_NAME = re.compile(r"^([1-9][0-9]{0,2})x([1-9][0-9]{0,2})$")
-
 INTERVIEW_QUESTIONS: tuple[tuple[str, str], ...] = (
     ("understood", "Did you understand what the agent had learned from your demonstrations?"),
     ("helpful", "Did the explanations help you decide how to change your demonstrations?"),
@@ -67,41 +64,29 @@ INTERVIEW_QUESTIONS: tuple[tuple[str, str], ...] = (
 MAX_FREE_DEPTH = 32
 """Deepest nesting allowed inside free-form values (`hyperparameters`)."""
 
-_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
-
 
 def check_plain_json(value: Any) -> None:
     """Raise ValueError if a free-form value is nested too deeply or holds a lone surrogate.
 
     Why (issue 7): such a value passes type checks and loads, but a deep one breaks every
     later deep copy (RecursionError) and a lone surrogate every later save (not UTF-8).
-    Iterative, so a hostile file cannot exhaust the stack here either.
+    The walk is `engine.text_safety.holds_lone_surrogate`'s (iterative: no stack to exhaust).
     """
-    stack: list[tuple[Any, int]] = [(value, 0)]
-    while stack:
-        item, depth = stack.pop()
-        if depth > MAX_FREE_DEPTH:
-            raise ValueError(f"is nested more than {MAX_FREE_DEPTH} levels deep")
-        if isinstance(item, str):
-            if _LONE_SURROGATE.search(item):
-                raise ValueError("holds text that is not valid Unicode (a lone surrogate)")
-        elif isinstance(item, dict):
-            stack.extend((key, depth + 1) for key in item)
-            stack.extend((child, depth + 1) for child in item.values())
-        elif isinstance(item, (list, tuple)):
-            stack.extend((child, depth + 1) for child in item)
+    if holds_lone_surrogate(value, max_depth=MAX_FREE_DEPTH):
+        raise ValueError("holds text that is not valid Unicode (a lone surrogate)")
 
 
 def map_cell_count(map_name: str) -> int:
-    """Number of cells of a map named "RxC" ("4x4" → 16, "8x8" → 64, "16x16" → 256).
+    """Number of cells of the map `map_name` ("4x4" → 16, "8x8" → 64, "16x16" → 256).
 
-    Sessions check cells against the map without building the world, so loading stays fast
-    and does not depend on `engine.world`.
+    The world's own rule (`engine.world.map_names.parse_map_name`), so a name loads exactly
+    when the world can build it; sessions check cells against the map without building it.
+    Raises ValueError naming the accepted names.
     """
-    match = _MAP_NAME.match(map_name)
-    if match is None:
-        raise ValueError(f"map name {map_name!r} is not of the form 'NxN' (e.g. '4x4')")
-    return int(match.group(1)) * int(match.group(2))
+    from engine.world.map_names import parse_map_name
+
+    nrow, ncol = parse_map_name(map_name)
+    return nrow * ncol
 
 
 class WorldSettings(BaseModel):

@@ -3,17 +3,19 @@
 Maps are plain string grids as in Gymnasium's FrozenLake (`S` start, `F` frozen, `H` hole,
 `G` goal); the monster's track is a set of free cells it walks on. The 4x4 and 8x8 maps are
 fixed; larger square maps ("16x16", "32x32", ...) are generated from a seed so that cost
-growth can be measured on solvable worlds.
+growth can be measured on solvable worlds. Which names are maps is `map_names`' rule.
 """
 
 from __future__ import annotations
 
-import re
 from collections import deque
 from dataclasses import dataclass, field
 from functools import cache
 
 import numpy as np
+
+from engine.world.map_names import MAX_GENERATED_SIZE, MIN_GENERATED_SIZE, parse_map_name
+from engine.world.map_names import known_map_names as known_map_names  # kept importable here
 
 MAP_4X4 = ("SFFF", "FHFH", "FFFH", "HFFG")
 TRACK_4X4 = ((0, 2), (1, 2), (2, 2), (2, 1), (2, 0))
@@ -29,10 +31,6 @@ MAP_8X8 = (
     "FFFHFFFG",
 )
 TRACK_8X8 = ((1, 2), (1, 3), (1, 4), (1, 5), (1, 6), (0, 4), (2, 4), (3, 4), (4, 4))
-
-_GENERATED = re.compile(r"^(\d+)x\1$")
-MIN_GENERATED_SIZE = 5
-MAX_GENERATED_SIZE = 64
 
 
 @dataclass(frozen=True)
@@ -120,27 +118,18 @@ def _cells(rows: tuple[str, ...], coords: tuple[tuple[int, int], ...]) -> tuple[
     return tuple(r * ncol + c for r, c in coords)
 
 
-def known_map_names() -> str:
-    """A human-readable list of the accepted map names, for error messages."""
-    return f"'4x4', '8x8', or 'NxN' with {MIN_GENERATED_SIZE} <= N <= {MAX_GENERATED_SIZE}"
-
-
 @cache
 def get_world_map(map_name: str, map_seed: int = 0) -> WorldMap:
     """The map called `map_name`: '4x4', '8x8', or a generated square 'NxN' (seeded).
 
-    Raises ValueError naming the accepted names for anything else.
+    Raises ValueError naming the accepted names for anything else (`parse_map_name`).
     """
+    size, _ = parse_map_name(map_name)
     if map_name == "4x4":
         return WorldMap("4x4", MAP_4X4, _cells(MAP_4X4, TRACK_4X4))
     if map_name == "8x8":
         return WorldMap("8x8", MAP_8X8, _cells(MAP_8X8, TRACK_8X8))
-    match = _GENERATED.match(map_name) if isinstance(map_name, str) else None
-    if match:
-        size = int(match.group(1))
-        if MIN_GENERATED_SIZE <= size <= MAX_GENERATED_SIZE:
-            return generate_map(size, seed=map_seed)
-    raise ValueError(f"unknown map name {map_name!r}: use {known_map_names()}")
+    return generate_map(size, seed=map_seed)
 
 
 def _plus_track(size: int) -> list[tuple[int, int]]:
