@@ -1,8 +1,7 @@
 """The five features as the explainers need them: names, descriptions, intents, grid words.
 
-The source of truth is `engine.features` (a lower layer, imported lazily). While that module
-is still being written the same table is kept here, so that explainers and their tests work;
-a test checks that both agree once `engine.features` exists.
+The one source of truth is `engine.features` (a lower layer); this module adds the words
+the explanations use about them.
 """
 
 from __future__ import annotations
@@ -11,28 +10,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from engine.attribution.types import Effect
-
-_FALLBACK_NAMES: tuple[str, ...] = (
-    "distance_to_goal",
-    "distance_to_hole",
-    "monster_location",
-    "distance_to_monster",
-    "agent_location",
-)
-_FALLBACK_DESCRIPTIONS: dict[str, str] = {
-    "distance_to_goal": "how many steps (up, down, left, right) the agent is from the goal",
-    "distance_to_hole": "how many steps the agent is from the nearest hole",
-    "monster_location": "where the monster is on the map, counted row by row from the top-left",
-    "distance_to_monster": "how many steps the agent is from the monster",
-    "agent_location": "where the agent is on the map, counted row by row from the top-left",
-}
-_FALLBACK_INTENT: dict[str, Effect | None] = {
-    "distance_to_goal": "falls",
-    "distance_to_hole": "rises",
-    "monster_location": None,
-    "distance_to_monster": "rises",
-    "agent_location": None,
-}
+from engine.features import FEATURE_DESCRIPTIONS, FEATURE_INTENT, FEATURE_NAMES
 
 OBJECT_OF = {
     "distance_to_goal": "the goal",
@@ -63,18 +41,8 @@ class FeatureCatalogue:
 
 
 def feature_catalogue() -> FeatureCatalogue:
-    """The catalogue from `engine.features`, or the built-in copy while it does not exist."""
-    try:
-        from engine import features
-    except ModuleNotFoundError as error:
-        if error.name not in ("engine.features", "engine"):
-            raise
-        return FeatureCatalogue(_FALLBACK_NAMES, _FALLBACK_DESCRIPTIONS, _FALLBACK_INTENT)
-    return FeatureCatalogue(
-        tuple(features.FEATURE_NAMES),
-        dict(features.FEATURE_DESCRIPTIONS),
-        dict(features.FEATURE_INTENT),
-    )
+    """The catalogue of `engine.features`' names, descriptions and intents."""
+    return FeatureCatalogue(tuple(FEATURE_NAMES), dict(FEATURE_DESCRIPTIONS), dict(FEATURE_INTENT))
 
 
 def plain_name(name: str) -> str:

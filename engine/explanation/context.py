@@ -8,36 +8,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Protocol
 
 from engine.attribution.types import FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.catalogue import feature_catalogue
 from engine.explanation.prompts import EXPLANATION, MANUAL, load_template
 from engine.features import FEATURE_NAMES
-
-# The default 4x4 map with its monster track marked `M` (DESIGN §3), for when `engine.world`
-# cannot describe the map itself.
-_DEFAULT_MAPS: dict[str, tuple[tuple[str, ...], tuple[tuple[int, int], ...]]] = {
-    "4x4": (("SFFF", "FHFH", "FFFH", "HFFG"), ((0, 2), (1, 2), (2, 2), (2, 1), (2, 0))),
-}
-
-
-class WorldSettings(Protocol):
-    """The world's settings as the explainers read them (`engine.world.WorldConfig` fits)."""
-
-    @property
-    def map_name(self) -> str: ...
-
-    @property
-    def slip(self) -> float: ...
-
-    @property
-    def monster_start(self) -> str | int: ...
-
-    @property
-    def max_steps(self) -> int: ...
-
+from engine.world import WorldConfig
 
 OUTCOME_WORDS = {
     "goal": "reached the goal",
@@ -58,10 +35,12 @@ class ExplanationContext:
     eaten, timeout); `excluded_games` names the games the person left out of learning
     ("game 4"), so the explanation can say what it did not learn from; `stalled_games` names
     the included training games that ran out of moves (a game left standing teaches the
-    agent to stand), so the person can leave one out that they did not mean.
+    agent to stand), so the person can leave one out that they did not mean. `world` is
+    kept as a `WorldConfig`; settings with its fields (a session's `WorldSettings`) are
+    turned into one, so the prompt describes the map the world itself builds.
     """
 
-    world: WorldSettings
+    world: WorldConfig
     summary: tuple[FeatureSummary, ...]
     evaluation: EvaluationResult
     round_number: int = 0
@@ -85,6 +64,16 @@ class ExplanationContext:
         unknown = set(self.training_outcomes) - set(OUTCOME_WORDS)
         if unknown:
             raise ValueError(f"training_outcomes has unknown outcomes {sorted(unknown)}")
+        if not isinstance(self.world, WorldConfig):
+            world = self.world
+            config = WorldConfig(
+                map_name=world.map_name,
+                slip=world.slip,
+                monster_start=world.monster_start,
+                max_steps=world.max_steps,
+                map_seed=world.map_seed,
+            )
+            object.__setattr__(self, "world", config)
         object.__setattr__(self, "summary", tuple(self.summary))
         object.__setattr__(self, "previous", tuple(self.previous))
         object.__setattr__(self, "training_outcomes", dict(self.training_outcomes))
@@ -96,17 +85,10 @@ class ExplanationContext:
         return next((item for item in self.summary if item.name == name), None)
 
 
-def _map_rows(world: WorldSettings) -> tuple[list[str], list[tuple[int, int]]]:
-    """The map's rows (letters) and its track cells, from `engine.world` or the built-in 4x4."""
-    world_map = getattr(world, "world_map", None)
-    if world_map is not None:
-        rows = [str(row) for row in world_map.rows]
-        track = [tuple(world_map.row_col(cell)) for cell in world_map.track]
-        return rows, [(int(r), int(c)) for r, c in track]
-    if world.map_name not in _DEFAULT_MAPS:
-        raise ValueError(f"cannot describe map {world.map_name!r} without engine.world")
-    rows, track = _DEFAULT_MAPS[world.map_name]
-    return list(rows), list(track)
+def _map_rows(world: WorldConfig) -> tuple[list[str], list[tuple[int, int]]]:
+    """The map's rows (letters) and its track cells as (row, column)."""
+    world_map = world.world_map
+    return list(world_map.rows), [world_map.row_col(cell) for cell in world_map.track]
 
 
 def _cell_words(row: int, col: int) -> str:
@@ -125,18 +107,16 @@ def slip_sentence(slip: float) -> str:
     )
 
 
-def monster_start_sentence(world: WorldSettings) -> str:
+def monster_start_sentence(world: WorldConfig) -> str:
     """Where the monster starts, in plain words."""
     start = world.monster_start
     if start == "random":
         return "At the start of every game the monster is put on a random cell of its track."
-    world_map = getattr(world, "world_map", None)
-    ncol = world_map.ncol if world_map is not None else int(world.map_name.split("x")[1])
-    row, col = divmod(int(start), ncol)
+    row, col = world.world_map.row_col(int(start))
     return f"At the start of every game the monster is on {_cell_words(row, col)}."
 
 
-def build_manual(world: WorldSettings) -> str:
+def build_manual(world: WorldConfig) -> str:
     """The task manual (`prompts/manual.md`) filled in for this world."""
     rows, track = _map_rows(world)
     grid = [list(row) for row in rows]
@@ -235,7 +215,7 @@ def training_games_text(context: ExplanationContext) -> str:
     return "\n".join(lines)
 
 
-def world_text(world: WorldSettings) -> str:
+def world_text(world: WorldConfig) -> str:
     """The world's settings as a short list."""
     start = world.monster_start
     start_words = "a random cell of its track" if start == "random" else f"cell {start}"
