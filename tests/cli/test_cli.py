@@ -246,3 +246,23 @@ def test_experiment_refuses_bad_weights(
 ) -> None:
     assert main(["experiment", flag, value]) == 2
     assert flag in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--workers", "0"], "--workers must be 1 or more, got 0"),
+        (["--episodes", "0"], "--episodes must be 1 or more, got 0"),
+        (["--episodes", "10000000"], "--episodes must be 1000000 or fewer"),
+        (["--slip", "0", "2"], "--slip must be between 0 and 1, got [0.0, 2.0]"),
+        (["--seed", "-1"], "--seed must be whole numbers 0 or more"),
+        (["--seeds", "0", "-2"], "--seeds must be whole numbers 0 or more"),
+    ],
+)
+def test_experiment_settings_errors_name_the_flag(
+    argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Issue 15: `ExperimentSettings` checks itself; the CLI says its error with the flag."""
+    assert main(["experiment", *argv, "--rounds", "0"]) == 2
+    err = capsys.readouterr().err
+    assert f"wumpus-tui: error: {message}" in err and "Traceback" not in err

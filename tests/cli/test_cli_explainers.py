@@ -53,3 +53,31 @@ def test_experiment_says_when_explanations_fell_back(capsys: pytest.CaptureFixtu
     captured = capsys.readouterr()
     assert "1 of 1 explanations came from the offline fallback" in captured.err
     assert "explainer openai (with offline fallbacks)" in captured.out
+
+
+def test_the_app_the_cli_and_the_experiment_decide_the_explainer_alike(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Issue 15: one place decides (`resolve_explainer_settings`); the app no longer fails
+    on a malformed WUMPUS_TUI_EXPLAINER that the session's own backend overrides."""
+    from engine.loop.experiment import _explainer
+    from engine.session import Session
+    from wumpus_tui.cli_support import explainer_settings
+    from wumpus_tui.pipeline import round_sends_data_away, session_explainer_settings
+
+    monkeypatch.setenv("WUMPUS_TUI_EXPLAINER", "bogus")
+    monkeypatch.setenv("WUMPUS_TUI_OPENAI_MODEL", "qwen")
+    session = Session(id="s-1", name="s", explainer="openai")
+    cli = explainer_settings("openai")
+    assert session_explainer_settings(session, None) == cli
+    assert (cli.explainer, cli.openai_model) == ("openai", "qwen")
+    assert _explainer("openai").settings == cli
+    assert round_sends_data_away(session, None)
+    monkeypatch.setenv("WUMPUS_TUI_LLM_TIMEOUT", "soon")  # a bad variable fails all alike
+    for decide in (
+        lambda: explainer_settings("openai"),
+        lambda: session_explainer_settings(session, None),
+        lambda: _explainer("openai"),
+    ):
+        with pytest.raises(ValueError, match="WUMPUS_TUI_LLM_TIMEOUT"):
+            decide()
