@@ -27,7 +27,7 @@ async def quit_wait(folder: Path) -> float:
     store = SessionStore(folder)
     session = store.new_session("bench")
     demos = simulate_demonstrations(session.world.to_config(), "optimal", 15, 0)
-    session = session.model_copy(update={"demonstrations": demos})
+    session = session.changed(demonstrations=demos)
     store.save(session)
     started, release = threading.Event(), threading.Event()
 

@@ -284,7 +284,7 @@ class WumpusApp(App[int]):
 
     def finish_interview(self, interview: Interview) -> bool:
         """Store the closing interview's answers; saved, else nothing changes."""
-        return self.save(self._open().model_copy(update={"interview": interview}))
+        return self.save(self._open().changed(interview=interview))
 
     def _open(self) -> Session:
         session = self.session

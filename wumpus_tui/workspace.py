@@ -58,7 +58,7 @@ class Workspace:
         or `ValueError` (the session stays open if only the stamp could not be written)."""
         self.close()
         self.current = self.store.create(name, **fields)
-        created = self.current.session.model_copy(update={"created_at": self.clock()})
+        created = self.current.session.changed(created_at=self.clock())
         self.replace(created)
         self.save()
         return created
@@ -73,7 +73,7 @@ class Workspace:
 
         example = SessionStore(path.parent).load(path)
         name = self.copy_name(example.name)
-        copy = example.model_copy(update={"id": make_session_id(name), "name": name})
+        copy = example.changed(id=make_session_id(name), name=name)
         return self.store.save(copy, path=self.store.path_for(copy.id))
 
     def copy_name(self, name: str) -> str:

@@ -8,7 +8,6 @@ Cross-field rules (unique ids, cells inside the map, policy shape) live in `vali
 from __future__ import annotations
 
 import json
-import re
 import unicodedata
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -20,7 +19,8 @@ from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Backend, Explanation
 from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
-from engine.text_safety import safe_text
+from engine.stages import Stage
+from engine.text_safety import holds_lone_surrogate, safe_text
 
 if TYPE_CHECKING:
     from engine.world import WorldConfig
@@ -41,8 +41,6 @@ weighted games; the default) or `paper` (equal weights, reward free in sign)."""
 Choice = Literal["correct", "finish"]
 """The demonstrator's choice after a round: give corrective demonstrations, or stop."""
 
-Stage = Literal["sampled", "trained", "evaluated", "attributed", "explained", "reviewed", "rated"]
-"""Pipeline and user stages of a round, recorded as they finish so a resume can skip them."""
 
 MAX_STEPS_LIMIT = 10_000
 """Longest episode limit a session may ask for (issue 12: the schema took any number, and a
@@ -50,8 +48,6 @@ file asking for 10**9 steps hung every evaluation of it)."""
 
 MAX_EPISODES = 1_000_000
 """Most evaluation episodes a session may ask for (10**12 ran out of memory)."""
-
-_MAP_NAME = re.compile(r"^([1-9][0-9]{0,2})x([1-9][0-9]{0,2})$")
 
 INTERVIEW_QUESTIONS: tuple[tuple[str, str], ...] = (
     ("understood", "Did you understand what the agent had learned from your demonstrations?"),
@@ -67,41 +63,29 @@ INTERVIEW_QUESTIONS: tuple[tuple[str, str], ...] = (
 MAX_FREE_DEPTH = 32
 """Deepest nesting allowed inside free-form values (`hyperparameters`)."""
 
-_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
-
 
 def check_plain_json(value: Any) -> None:
     """Raise ValueError if a free-form value is nested too deeply or holds a lone surrogate.
 
     Why (issue 7): such a value passes type checks and loads, but a deep one breaks every
     later deep copy (RecursionError) and a lone surrogate every later save (not UTF-8).
-    Iterative, so a hostile file cannot exhaust the stack here either.
+    The walk is `engine.text_safety.holds_lone_surrogate`'s (iterative: no stack to exhaust).
     """
-    stack: list[tuple[Any, int]] = [(value, 0)]
-    while stack:
-        item, depth = stack.pop()
-        if depth > MAX_FREE_DEPTH:
-            raise ValueError(f"is nested more than {MAX_FREE_DEPTH} levels deep")
-        if isinstance(item, str):
-            if _LONE_SURROGATE.search(item):
-                raise ValueError("holds text that is not valid Unicode (a lone surrogate)")
-        elif isinstance(item, dict):
-            stack.extend((key, depth + 1) for key in item)
-            stack.extend((child, depth + 1) for child in item.values())
-        elif isinstance(item, (list, tuple)):
-            stack.extend((child, depth + 1) for child in item)
+    if holds_lone_surrogate(value, max_depth=MAX_FREE_DEPTH):
+        raise ValueError("holds text that is not valid Unicode (a lone surrogate)")
 
 
 def map_cell_count(map_name: str) -> int:
-    """Number of cells of a map named "RxC" ("4x4" → 16, "8x8" → 64, "16x16" → 256).
+    """Number of cells of the map `map_name` ("4x4" → 16, "8x8" → 64, "16x16" → 256).
 
-    Sessions check cells against the map without building the world, so loading stays fast
-    and does not depend on `engine.world`.
+    The world's own rule (`engine.world.map_names.parse_map_name`), so a name loads exactly
+    when the world can build it; sessions check cells against the map without building it.
+    Raises ValueError naming the accepted names.
     """
-    match = _MAP_NAME.match(map_name)
-    if match is None:
-        raise ValueError(f"map name {map_name!r} is not of the form 'NxN' (e.g. '4x4')")
-    return int(match.group(1)) * int(match.group(2))
+    from engine.world.map_names import parse_map_name
+
+    nrow, ncol = parse_map_name(map_name)
+    return nrow * ncol
 
 
 class WorldSettings(BaseModel):
@@ -220,9 +204,9 @@ class RoundRecord(BaseModel):
     are None (or empty) until their stage has finished.
     """
 
-    model_config = ConfigDict(
-        extra="forbid", validate_assignment=True, use_attribute_docstrings=True
-    )
+    # Frozen: a stage makes a new record (`model_copy(update=...)`), so a record handed to
+    # another thread never changes under it.
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     index: int = Field(ge=0)
     """Round number: 0 for the first training, 1, 2, ... for corrective rounds."""
@@ -290,7 +274,7 @@ class RoundRecord(BaseModel):
 class Interview(BaseModel):
     """The demonstrator's answers to the closing questions (`INTERVIEW_QUESTIONS`)."""
 
-    model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     answers: dict[str, SafeText] = Field(default_factory=dict)
     """Answer per question key; unanswered questions are absent."""
@@ -308,15 +292,14 @@ class Interview(BaseModel):
 
 
 class Session(BaseModel):
-    """One demonstrator's session: settings, every demonstration, every round, the interview.
+    """One demonstrator's session: settings, every demonstration, every round, the interview."""
 
-    Mutable (the app appends as the user works); the store validates it again on every save,
-    so a session that would not load is never written.
-    """
-
-    model_config = ConfigDict(
-        extra="forbid", validate_assignment=True, use_attribute_docstrings=True
-    )
+    # Frozen: every change makes a new session (`changed` and the `with_*` methods below,
+    # validated; or `model_copy(update=...)`, not), so one is handed between threads and
+    # kept as a snapshot without a deep copy, and only its writer (the App, the CLI's loop)
+    # decides what is saved. The store checks the whole session again on every save, so a
+    # session that would not load is never written.
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     schema_version: int = SCHEMA_VERSION
     """Version of the file format; files of older versions are migrated on load."""
@@ -381,6 +364,49 @@ class Session(BaseModel):
         while f"d{n:03d}" in taken:
             n += 1
         return f"d{n:03d}"
+
+    def changed(self, **fields: Any) -> Session:
+        """A new session with `fields` replaced, validated as a loaded one is.
+
+        Cheap: the parts not replaced are already-validated models and are not checked
+        again; the replaced fields and the cross-field rules (`check_session`) are. Unlike a
+        bare `model_copy(update=...)`, a change that would make the file unloadable raises
+        here (pydantic's `ValidationError`, a `ValueError`), where it was made.
+        """
+        unknown = sorted(set(fields) - set(type(self).model_fields))
+        if unknown:
+            raise ValueError(f"a session has no field {', '.join(unknown)}")
+        return type(self).model_validate({**self.__dict__, **fields})
+
+    def with_demonstration(self, demonstration: Demonstration) -> Session:
+        """This session with one more finished demonstration."""
+        return self.changed(demonstrations=[*self.demonstrations, demonstration])
+
+    def with_round(self, record: RoundRecord) -> Session:
+        """This session with `record` as `rounds[record.index]` (replaced, or appended next)."""
+        rounds = list(self.rounds)
+        if record.index < len(rounds):
+            rounds[record.index] = record
+        else:
+            rounds.append(record)  # a gap is refused by the cross-field rules
+        return self.changed(rounds=rounds)
+
+    def with_round_changes(self, index: int, **fields: Any) -> Session:
+        """This session with fields of round `index` changed (rating, choice, stages_done)."""
+        record = self.rounds[index]
+        unknown = sorted(set(fields) - set(type(record).model_fields))
+        if unknown:
+            raise ValueError(f"a round has no field {', '.join(unknown)}")
+        return self.with_round(type(record).model_validate({**record.__dict__, **fields}))
+
+    def with_excluded(self, demonstration_id: str, excluded: bool) -> Session:
+        """This session with one game left out of learning (or taken back); KeyError if none."""
+        self.demonstration(demonstration_id)
+        demonstrations = [
+            d.model_copy(update={"excluded": excluded}) if d.id == demonstration_id else d
+            for d in self.demonstrations
+        ]
+        return self.changed(demonstrations=demonstrations)
 
     def to_json_bytes(self) -> bytes:
         """The file's bytes: UTF-8 JSON with the documented keys (aliases such as `return`)."""

@@ -53,7 +53,7 @@ def saved_session(
     """
     store = SessionStore(folder)
     session = store.new_session(name, world=WorldSettings(slip=slip))
-    session = session.model_copy(update={"created_at": FIXED_TIME})
+    session = session.changed(created_at=FIXED_TIME)
     session = add_demonstrations(session, demonstrations or (15 if rounds else 0), 0)
     for index in range(rounds):
         if index > 0:
@@ -64,19 +64,14 @@ def saved_session(
         if index < rounds - 1:
             record = session.rounds[index]
             stages = [*record.stages_done, Stage.REVIEW, Stage.RATE]
-            session = with_round(session, rating=4 + index, choice="correct", stages_done=stages)
+            session = session.with_round_changes(
+                index, rating=4 + index, choice="correct", stages_done=stages
+            )
     if reviewed and session.rounds:
         stages = [*session.rounds[-1].stages_done, Stage.REVIEW]
-        session = with_round(session, stages_done=stages)
+        session = session.with_round_changes(-1, stages_done=stages)
     store.save(session)
     return session
-
-
-def with_round(session: Session, index: int = -1, **fields: object) -> Session:
-    """`session` with fields of round `index` (default: the last) changed."""
-    rounds = list(session.rounds)
-    rounds[index] = rounds[index].model_copy(update=fields)
-    return session.model_copy(update={"rounds": rounds})
 
 
 async def play_one(pilot: object, app: WumpusApp) -> None:

@@ -163,7 +163,7 @@ def fill_round(
         explanation=explanation(session, index, win, ids + sampled, contradiction=contradiction),
         stages_done=["trained", "evaluated", "attributed", "explained"],
     )
-    return session.model_copy(update={"rounds": [*session.rounds[:index], record]})
+    return session.changed(rounds=[*session.rounds[:index], record])
 
 
 def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0) -> Session:
@@ -174,7 +174,7 @@ def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0
         config, "naive", n, seed, round=round_index, first_index=first
     )
     demos = [d.model_copy(update={"created_at": FIXED_TIME}) for d in demos]
-    return session.model_copy(update={"demonstrations": [*session.demonstrations, *demos]})
+    return session.changed(demonstrations=[*session.demonstrations, *demos])
 
 
 def train_progress(done: float, loss: float | None = None) -> RoundProgress:

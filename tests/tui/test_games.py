@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from engine.session import SessionStore, session_status
-from tests.tui.conftest import build_app, play_one, saved_session, with_round
+from tests.tui.conftest import build_app, play_one, saved_session
 from wumpus_tui.games import learned_from_line
 from wumpus_tui.screens.demonstration import NEEDS_A_WIN, DemonstrationScreen
 from wumpus_tui.screens.games import GamesScreen
@@ -70,7 +70,7 @@ async def test_a_round_without_a_won_game_asks_for_one_in_plain_words(sessions_d
     demonstrations = [
         d.model_copy(update={"excluded": d.outcome == "goal"}) for d in session.demonstrations
     ]
-    session = session.model_copy(update={"demonstrations": demonstrations})
+    session = session.changed(demonstrations=demonstrations)
     store.save(session)
     assert session_status(session).needs_a_win
     app = build_app(sessions_dir)
@@ -125,10 +125,10 @@ def test_the_rounds_summary_names_weights_and_left_out_games(sessions_dir: Path)
     session = saved_session(sessions_dir, rounds=2)
     first = session.demonstrations[3].model_copy(update={"excluded": True})
     demonstrations = [first if d.id == first.id else d for d in session.demonstrations]
-    session = session.model_copy(update={"demonstrations": demonstrations})
+    session = session.changed(demonstrations=demonstrations)
     training_set = [d for d in session.rounds[1].training_set if d != first.id]
     weights = {i: 1.0 for i in training_set}
-    session = with_round(session, 1, training_set=training_set, training_weights=weights)
+    session = session.with_round_changes(1, training_set=training_set, training_weights=weights)
     record = session.rounds[1]
     line = learned_from_line(session, record)
     assert line.startswith(f"Learned from {len(record.training_set)} games (won games count fully")

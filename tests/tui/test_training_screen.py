@@ -24,7 +24,7 @@ def ready_to_train(folder: Path, explainer: str, condition: str = "explained") -
     """Save a session with all 15 demonstrations given, so opening it trains round 0."""
     store = SessionStore(folder)
     session = store.new_session("Alice", explainer=explainer, condition=condition)
-    session = session.model_copy(update={"created_at": FIXED_TIME})
+    session = session.changed(created_at=FIXED_TIME)
     store.save(add_demonstrations(session, 15, 0))
 
 

@@ -38,7 +38,7 @@ def test_save_writes_and_makes_the_session_the_open_one(sessions_dir: Path) -> N
     session = saved_session(sessions_dir, demonstrations=2)
     workspace = Workspace(sessions_dir, clock=fixed_clock)
     workspace.open(session.id)
-    renamed = session.model_copy(update={"name": "Renamed"})
+    renamed = session.changed(name="Renamed")
     workspace.save(renamed)
     assert workspace.session is renamed
     assert on_disk(sessions_dir, session.id).name == "Renamed"
@@ -54,7 +54,7 @@ def test_a_failed_save_changes_nothing(sessions_dir: Path) -> None:
     before = workspace.open(session.id)
     storage.full = True
     with pytest.raises((SessionSaveError, OSError)):
-        workspace.save(before.model_copy(update={"name": "Not on disk"}))
+        workspace.save(before.changed(name="Not on disk"))
     assert workspace.session is before  # nothing to undo
     assert on_disk(sessions_dir, session.id).name == session.name
     workspace.close()
@@ -64,7 +64,7 @@ def test_replace_keeps_in_memory_and_the_next_save_writes_it(sessions_dir: Path)
     session = saved_session(sessions_dir, demonstrations=2)
     workspace = Workspace(sessions_dir, clock=fixed_clock)
     workspace.open(session.id)
-    workspace.replace(session.model_copy(update={"name": "Later"}))
+    workspace.replace(session.changed(name="Later"))
     assert on_disk(sessions_dir, session.id).name == session.name  # not written yet
     workspace.save()
     assert on_disk(sessions_dir, session.id).name == "Later"

@@ -86,7 +86,7 @@ class InterviewScreen(WumpusScreen[None]):
         if not answers and session.interview is None:
             return session
         unfinished = Interview(answers=answers, completed_at=None)
-        return session.model_copy(update={"interview": unfinished})
+        return session.changed(interview=unfinished)
 
     def action_next_question(self) -> None:
         """Next question at once (focus moves before the next key is routed), or save after
