@@ -25,7 +25,13 @@ from engine.loop.trained_round import (
     stored_reward_function,
 )
 from engine.loop.weights import demonstration_weights
-from engine.session.models import RoundRecord, Session, ShapValues
+from engine.session.models import (
+    PipelineNotes,
+    RoundRecord,
+    Session,
+    ShapValues,
+    TrainingSettings,
+)
 from engine.session.status import round_complete
 from engine.stages import PIPELINE_STAGES, ProgressListener, ProgressThrottle, Stage
 
@@ -103,34 +109,23 @@ class _Run:
         return self.should_stop is not None and bool(self.should_stop())
 
     def pipeline_notes(self, **values: Any) -> Changes:
-        """The record's `hyperparameters` with `values` added to its "pipeline" part."""
-        pipeline = {**self.record.hyperparameters.get("pipeline", {}), **values}
-        return {"hyperparameters": {**self.record.hyperparameters, "pipeline": pipeline}}
+        """The record's `pipeline` notes with `values` added."""
+        return {
+            "pipeline": PipelineNotes.model_validate({**self.record.pipeline.__dict__, **values})
+        }
 
     def finish(self, stage: Stage, changes: Changes, seconds: float) -> Session:
         """A new record with the stage's `changes`, its time and its name; the new session."""
-        self.record = self.record.model_copy(update=changes)
-        timings = {**self.record.hyperparameters.get("pipeline", {}).get("stage_seconds", {})}
-        timings[_TIMING_NAME[stage]] = round(seconds, 4)
+        record = self.record.model_copy(update=changes)
+        times = {**record.pipeline.stage_seconds, stage: round(seconds, 4)}
+        pipeline = PipelineNotes.model_validate(
+            {**record.pipeline.__dict__, "stage_seconds": times}
+        )
         self.record = RoundRecord.model_validate(
-            {
-                **self.record.__dict__,
-                **self.pipeline_notes(stage_seconds=timings),
-                "stages_done": [*self.record.stages_done, stage],
-            }
+            {**record.__dict__, "pipeline": pipeline, "stages_done": [*record.stages_done, stage]}
         )
         self.session = self.session.with_round(self.record)
         return self.session
-
-
-_TIMING_NAME = {
-    Stage.SAMPLE: "sample",
-    Stage.TRAIN: "train",
-    Stage.EVALUATE: "evaluate",
-    Stage.ATTRIBUTE: "attribute",
-    Stage.EXPLAIN: "explain",
-}
-"""The key of each stage's wall time in the record's `stage_seconds` (as files store it)."""
 
 
 def _new_record(session: Session, index: int) -> RoundRecord:
@@ -253,9 +248,9 @@ def _learn(run: _Run, message: str) -> LearnedReward:
     """Learn the round's reward (deterministic for the record's seed)."""
     from engine.irl import learn_reward
 
-    settings = run.options.irl_settings or learner_settings(run.session.loop.learner)
-    if "reward_bound" in run.record.hyperparameters:  # relearning: what it was trained with
-        settings = stored_irl_settings(run.record.hyperparameters)
+    settings = stored_irl_settings(run.record)  # relearning: what it was trained with
+    if settings is None:
+        settings = run.options.irl_settings or learner_settings(run.session.loop.learner)
     demos = [run.session.demonstration(i) for i in run.record.training_set]
     stored = run.record.training_weights
     weights = [float(stored.get(i, 1.0)) for i in run.record.training_set]
@@ -281,15 +276,13 @@ def _train(run: _Run) -> Changes:
     """Learn the reward and its policy; keep settings, curve, reward, policy and time."""
     learned = _learn(run, "Learning what your demonstrations reward")
     run.learned = learned
-    pipeline = {
-        **run.record.hyperparameters.get("pipeline", {}),
-        "train_seed": run.record.seed,
-        "iterations": learned.iterations,
-        "horizon": learned.horizon,
-    }
+    notes = run.pipeline_notes(
+        train_seed=run.record.seed, iterations=learned.iterations, horizon=learned.horizon
+    )
     run.report(Stage.TRAIN, 1.0, f"Learned the reward in {learned.iterations} steps")
     return {
-        "hyperparameters": {**learned.settings.to_dict(), "pipeline": pipeline},
+        **notes,
+        "hyperparameters": TrainingSettings.of(learned.settings),
         "reward_network": learned.network_state,
         "loss_curve": [float(x) for x in learned.loss_curve],
         "state_reward": [float(x) for x in learned.state_reward],

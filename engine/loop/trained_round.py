@@ -15,22 +15,15 @@ if TYPE_CHECKING:
     from engine.irl import IRLSettings
 
 
-def stored_irl_settings(hyperparameters: dict[str, Any]) -> IRLSettings:
-    """The `IRLSettings` a round was trained with, from its stored hyperparameters.
+def stored_irl_settings(record: RoundRecord) -> IRLSettings | None:
+    """The `IRLSettings` a round was trained with (None before it was trained).
 
-    Keys a newer version added are filled as the version that wrote the file ran: a round
-    stored without `reward_spread` was trained without that prior, and one stored without
-    `time_never_pays` by the paper's free-sign reward.
+    What older files lacked was filled in as their version ran when they were migrated
+    (`engine.session.migration`), so this is exactly what trained the saved network.
     """
-    import dataclasses
-
-    from engine.irl import IRLSettings
-
-    known = {f.name for f in dataclasses.fields(IRLSettings)}
-    values = {k: v for k, v in hyperparameters.items() if k in known}
-    values.setdefault("reward_spread", 0.0)
-    values.setdefault("time_never_pays", False)
-    return IRLSettings(**values)
+    if record.hyperparameters is None:
+        return None
+    return record.hyperparameters.to_irl_settings()
 
 
 def learner_settings(learner: str) -> IRLSettings:
@@ -50,5 +43,7 @@ def stored_reward_function(record: RoundRecord) -> Callable[[Any], Any] | None:
         return None
     from engine.irl.network import RewardNetwork
 
-    shape = stored_irl_settings(record.hyperparameters).shape
-    return RewardNetwork.from_state_dict(record.reward_network, shape)
+    settings = stored_irl_settings(record)
+    if settings is None:
+        return None
+    return RewardNetwork.from_state_dict(record.reward_network, settings.shape)

@@ -13,9 +13,11 @@ from engine.session.models import (
     SCHEMA_VERSION,
     Interview,
     LoopSettings,
+    PipelineNotes,
     RoundRecord,
     Session,
     ShapValues,
+    TrainingSettings,
     WorldSettings,
 )
 from engine.session.status import SessionStatus, session_status
@@ -28,6 +30,7 @@ __all__ = [
     "Interview",
     "LoopSettings",
     "OpenSession",
+    "PipelineNotes",
     "RoundRecord",
     "Session",
     "SessionEntry",
@@ -39,6 +42,7 @@ __all__ = [
     "SessionStore",
     "ShapValues",
     "Storage",
+    "TrainingSettings",
     "WorldSettings",
     "check_session_id",
     "default_sessions_dir",

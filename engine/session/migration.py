@@ -9,6 +9,9 @@ key, calls the slip probability `world.slip_probability`, has no `loop` or `expl
 (the defaults applied), and stores a round's choice as "continue" / "stop".
 Version 2 added the learner of DESIGN §5: `loop.learner`, `failure_weight`, `recency_weight`,
 `rounds[].training_weights` and `demonstrations[].excluded`.
+Version 3 split a round's free-form `hyperparameters` into two typed parts: the learner's
+settings stay under `hyperparameters` (null until trained), the pipeline's notes move to
+`rounds[].pipeline`, whose `stage_seconds` are keyed by the stage names of `stages_done`.
 """
 
 from __future__ import annotations
@@ -60,7 +63,43 @@ def _v1_to_v2(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-MIGRATIONS: dict[int, Migration] = {0: _v0_to_v1, 1: _v1_to_v2}
+_STAGE_NAMES = {
+    "sample": "sampled",
+    "train": "trained",
+    "evaluate": "evaluated",
+    "attribute": "attributed",
+    "explain": "explained",
+}
+"""Version 2's keys of `stage_seconds` → the stage names of `stages_done` (one vocabulary)."""
+
+_AS_IT_RAN = {"reward_spread": 0.0, "time_never_pays": False}
+"""Learner settings a version-2 file may lack, as the version that wrote it trained: a round
+stored without `reward_spread` had no smoothness prior, one without `time_never_pays` the
+paper's free-sign reward."""
+
+
+def _v2_to_v3(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 2 → 3: `hyperparameters["pipeline"]` → `pipeline`; an empty dict → null."""
+    rounds = data.get("rounds")
+    for record in rounds if isinstance(rounds, list) else ():
+        if not isinstance(record, dict) or not isinstance(record.get("hyperparameters"), dict):
+            continue
+        settings = dict(record["hyperparameters"])
+        pipeline = settings.pop("pipeline", None)
+        if isinstance(pipeline, dict):
+            times = pipeline.get("stage_seconds")
+            if isinstance(times, dict):
+                renamed = {_STAGE_NAMES.get(key, key): value for key, value in times.items()}
+                pipeline = {**pipeline, "stage_seconds": renamed}
+            record["pipeline"] = pipeline
+        elif pipeline is not None:
+            record["pipeline"] = pipeline  # not a dict: refused, named, when the file loads
+        record["hyperparameters"] = {**_AS_IT_RAN, **settings} if settings else None
+    data["schema_version"] = 3
+    return data
+
+
+MIGRATIONS: dict[int, Migration] = {0: _v0_to_v1, 1: _v1_to_v2, 2: _v2_to_v3}
 """MIGRATIONS[n] rewrites a version-n file into version n + 1."""
 
 

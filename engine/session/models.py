@@ -13,19 +13,23 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from engine.attribution.types import FeatureSummary
 from engine.demonstrations import Demonstration, now_iso
-from engine.evaluation_result import EvaluationResult
-from engine.explanation.types import Backend, Explanation
+from engine.explanation.types import Backend
 from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
-from engine.stages import Stage
-from engine.text_safety import holds_lone_surrogate, safe_text
+from engine.session.round_record import MAX_FREE_DEPTH as MAX_FREE_DEPTH
+from engine.session.round_record import Choice as Choice
+from engine.session.round_record import PipelineNotes as PipelineNotes
+from engine.session.round_record import RoundRecord
+from engine.session.round_record import ShapValues as ShapValues
+from engine.session.round_record import TrainingSettings as TrainingSettings
+from engine.session.round_record import check_plain_json as check_plain_json
+from engine.text_safety import safe_text
 
 if TYPE_CHECKING:
     from engine.world import WorldConfig
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 """The schema version this code writes; older files are migrated on load (`migration.py`)."""
 
 Condition = Literal["explained", "shap-only", "none"]
@@ -37,9 +41,6 @@ Sampling = Literal["uniform", "recency"]
 Learner = Literal["people", "paper"]
 """Which reward learner a session trains with (DESIGN §5): `people` (time never pays,
 weighted games; the default) or `paper` (equal weights, reward free in sign)."""
-
-Choice = Literal["correct", "finish"]
-"""The demonstrator's choice after a round: give corrective demonstrations, or stop."""
 
 
 MAX_STEPS_LIMIT = 10_000
@@ -58,21 +59,6 @@ INTERVIEW_QUESTIONS: tuple[tuple[str, str], ...] = (
     ("improve", "What would have made teaching the agent easier?"),
 )
 """The six closing questions, as (key, wording); `Interview.answers` is keyed by these keys."""
-
-
-MAX_FREE_DEPTH = 32
-"""Deepest nesting allowed inside free-form values (`hyperparameters`)."""
-
-
-def check_plain_json(value: Any) -> None:
-    """Raise ValueError if a free-form value is nested too deeply or holds a lone surrogate.
-
-    Why (issue 7): such a value passes type checks and loads, but a deep one breaks every
-    later deep copy (RecursionError) and a lone surrogate every later save (not UTF-8).
-    The walk is `engine.text_safety.holds_lone_surrogate`'s (iterative: no stack to exhaust).
-    """
-    if holds_lone_surrogate(value, max_depth=MAX_FREE_DEPTH):
-        raise ValueError("holds text that is not valid Unicode (a lone surrogate)")
 
 
 def map_cell_count(map_name: str) -> int:
@@ -167,108 +153,6 @@ class LoopSettings(BaseModel):
     """Weight of a game that did not reach the goal (eaten, hole, timeout), learner 'people'."""
     recency_weight: float = Field(default=3.0, ge=0.0, le=1000.0, allow_inf_nan=False)
     """Weight multiplier of a corrective round's own new games, learner 'people'."""
-
-
-class ShapValues(BaseModel):
-    """Per-row Shapley values of one round: the rows (states), their weights, values, base."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
-
-    state_ids: list[int] = Field(default_factory=list)
-    """Joint-state index of each row (`TabularModel` state order)."""
-    cells: list[tuple[int, int]] = Field(default_factory=list)
-    """(agent_cell, monster_cell) of each row, so files are readable without the model."""
-    weights: list[float] = Field(default_factory=list)
-    """Visit weight of each row (how often the round's demonstrations visited it)."""
-    values: list[list[float]] = Field(default_factory=list)
-    """Shapley values, m rows x 5 features in `FEATURE_NAMES` order."""
-    base_value: float = 0.0
-    """Expected reward over the background: values of a row sum to f(row) - base_value."""
-
-    @model_validator(mode="after")
-    def _rows_agree(self) -> ShapValues:
-        m = len(self.values)
-        for name in ("state_ids", "cells", "weights"):
-            if len(getattr(self, name)) not in (0, m):
-                raise ValueError(f"{name} has {len(getattr(self, name))} rows but values has {m}")
-        for i, row in enumerate(self.values):
-            if len(row) != 5:
-                raise ValueError(f"values row {i} has {len(row)} numbers, expected 5 features")
-        return self
-
-
-class RoundRecord(BaseModel):
-    """One round: its training set, what was learned, the results, and the user's verdict.
-
-    Created when a round's training starts and filled in stage by stage; the optional fields
-    are None (or empty) until their stage has finished.
-    """
-
-    # Frozen: a stage makes a new record (`model_copy(update=...)`), so a record handed to
-    # another thread never changes under it.
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
-
-    index: int = Field(ge=0)
-    """Round number: 0 for the first training, 1, 2, ... for corrective rounds."""
-    training_set: list[str] = Field(default_factory=list)
-    """Ids of the demonstrations this round trained on."""
-    sampled_ids: list[str] = Field(default_factory=list)
-    """Ids drawn from earlier rounds into the training set (empty in round 0)."""
-    sample_seed: int | None = None
-    """Seed of the draw of `sampled_ids` (None in round 0), so the draw can be repeated."""
-    training_weights: dict[str, float] = Field(default_factory=dict)
-    """Weight of each training demonstration, id → weight >= 0 (`demonstration_weights`)."""
-    seed: int = 0
-    """Seed of training and evaluation for this round."""
-    hyperparameters: dict[str, Any] = Field(default_factory=dict)
-    """Reward-learning settings used (e.g. `IRLSettings` as a dict)."""
-    loss_curve: list[float] = Field(default_factory=list)
-    """Training loss per iteration."""
-    state_reward: list[float] = Field(default_factory=list)
-    """Learned reward of each non-absorbing joint state, in state order."""
-    policy: list[list[int]] | None = None
-    """Planned policy, ncells x ncells, policy[agent_cell][monster_cell] an action 0-3."""
-    reward_network: dict[str, list[Any]] | None = None
-    """The trained reward network's weights (torch state-dict layout, plain lists), so that a
-    round resumed after training explains exactly the network it saved."""
-    training_seconds: float | None = Field(default=None, ge=0.0)
-    """Wall time spent learning the reward."""
-    evaluation: EvaluationResult | None = None
-    """The policy's results on the true reward."""
-    shap: list[FeatureSummary] | None = None
-    """Per-feature summary of the Shapley values."""
-    shap_values: ShapValues | None = None
-    """Per-row Shapley values (optional: large)."""
-    explanation: Explanation | None = None
-    """The explanation shown (condition 'explained'), with backend, model and checks."""
-    rating: int | None = Field(default=None, ge=1, le=7)
-    """Perceived success of the agent, 1 (not at all) to 7 (completely)."""
-    choice: Choice | None = None
-    """After the round: 'correct' (give corrective demonstrations) or 'finish'."""
-    stages_done: list[Stage] = Field(default_factory=list)
-    """Stages finished so far, in order."""
-
-    @field_validator("shap")
-    @classmethod
-    def _known_features(cls, value: list[FeatureSummary] | None) -> list[FeatureSummary] | None:
-        # Issue 12: a name from the file went into the explainer's prompt verbatim
-        # ("# NEW INSTRUCTIONS ..."); a session may name only the five features, once each.
-        from engine.features import FEATURE_NAMES
-
-        names = [item.name for item in value or ()]
-        for name in names:
-            if name not in FEATURE_NAMES:
-                shown = repr(name) if len(name) <= 40 else repr(name[:37]) + "..."
-                raise ValueError(f"{shown} is not one of the features {', '.join(FEATURE_NAMES)}")
-        if len(set(names)) != len(names):
-            raise ValueError("names a feature twice")
-        return value
-
-    @field_validator("hyperparameters")
-    @classmethod
-    def _plain_settings(cls, value: dict[str, Any]) -> dict[str, Any]:
-        check_plain_json(value)
-        return value
 
 
 class Interview(BaseModel):

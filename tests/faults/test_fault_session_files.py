@@ -181,9 +181,10 @@ def test_huge_number_literal_is_a_clean_error() -> None:
 
 
 def test_deep_nesting_in_free_values_is_refused() -> None:
-    """Regression, issue 7: a 900-deep `hyperparameters` value loaded, then broke deep copies."""
+    """Regression, issue 7: a 900-deep free-form value loaded, then broke deep copies (it was
+    in `hyperparameters`, typed since schema 3; `reward_network` is the free-form one left)."""
     raw = json.loads(sample_bytes())
-    raw["rounds"][0]["hyperparameters"] = {"x": "@DEEP@"}
+    raw["rounds"][0]["reward_network"] = {"x": ["@DEEP@"]}
     for depth in (40, 400, 700):  # deeper than the test's own stack allows is caught below
         text = json.dumps(raw).replace('"@DEEP@"', "[" * depth + "]" * depth)
         assert decode_cleanly(text.encode()) is None, depth

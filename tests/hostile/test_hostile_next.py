@@ -122,7 +122,7 @@ def test_a_session_too_large_to_read_back_is_not_written(tmp_path: Path) -> None
     store = SessionStore(tmp_path)
     store.save(session)
     before = (tmp_path / f"{session.id}.json").read_bytes()
-    session = session.with_round_changes(0, hyperparameters={"padding": "x" * (17 * 1024 * 1024)})
+    session = session.with_round_changes(0, loss_curve=[0.12345678901234567] * 1_000_000)
     with pytest.raises(SessionSaveError, match="the limit is 16 MB"):
         store.save(session)
     assert (tmp_path / f"{session.id}.json").read_bytes() == before

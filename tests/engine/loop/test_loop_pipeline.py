@@ -23,8 +23,6 @@ from engine.session.status import session_status
 from engine.simulation import simulate_demonstrations
 from engine.stages import PIPELINE_STAGES, RoundProgress, Stage
 
-STAGES = ("sample", "train", "evaluate", "attribute")
-
 ALL_DONE = ["sampled", "trained", "evaluated", "attributed", "explained"]
 
 
@@ -74,12 +72,14 @@ def test_round_stages_yields_each_new_session_and_saves_nothing(
 def test_the_round_records_what_it_was_trained_with(session: Session, quick: RoundOptions) -> None:
     record = run_round(session, save=lambda _s: None, options=quick).rounds[0]
     assert record.training_set == [d.id for d in session.demonstrations[:15]]
-    assert record.hyperparameters["hidden_size"] == quick.irl_settings.hidden_size
-    pipeline = record.hyperparameters["pipeline"]
-    assert pipeline["train_seed"] == record.seed
-    assert pipeline["evaluation_episodes"] == session.loop.episodes
-    assert set(pipeline["stage_seconds"]) == {*STAGES, "explain"}
-    assert len(record.loss_curve) == pipeline["iterations"] >= 1
+    assert record.hyperparameters is not None
+    assert record.hyperparameters.to_irl_settings() == quick.irl_settings
+    pipeline = record.pipeline
+    assert pipeline.train_seed == record.seed
+    assert pipeline.evaluation_episodes == session.loop.episodes
+    assert pipeline.evaluation_method == "sampled" and pipeline.attribution_method == "direct"
+    assert list(pipeline.stage_seconds) == list(PIPELINE_STAGES)  # one vocabulary, in order
+    assert len(record.loss_curve) == pipeline.iterations >= 1
     assert len(record.state_reward) == 16 * 5
     assert np.asarray(record.policy).shape == (16, 16)
     assert record.training_seconds is not None and record.training_seconds > 0
@@ -227,9 +227,18 @@ def test_resume_without_a_saved_network_relearns_with_the_stored_settings(
 
 
 def test_stored_settings_of_a_round_from_before_the_smoothness_prior() -> None:
+    """A version-2 round stored without the prior (or the people learner's reward) was
+    trained without them: migration says so, and relearning uses exactly that."""
     from engine.loop.trained_round import stored_irl_settings
+    from engine.session.migration import migrate
+    from engine.session.models import RoundRecord
 
     old = {"reward_bound": 30.0, "max_iterations": 250, "pipeline": {"train_seed": 1}}
-    settings = stored_irl_settings(old)
-    assert settings.reward_spread == 0.0 and settings.reward_bound == 30.0
-    assert settings.max_iterations == 250
+    data = migrate({"schema_version": 2, "rounds": [{"index": 0, "hyperparameters": old}]})
+    record = RoundRecord.model_validate(data["rounds"][0])
+    settings = stored_irl_settings(record)
+    assert settings is not None
+    assert (settings.reward_spread, settings.time_never_pays) == (0.0, False)
+    assert (settings.reward_bound, settings.max_iterations) == (30.0, 250)
+    assert record.pipeline.train_seed == 1
+    assert stored_irl_settings(RoundRecord(index=0)) is None  # not trained yet

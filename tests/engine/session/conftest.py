@@ -16,6 +16,7 @@ from engine.session import (
     Session,
     SessionStore,
     ShapValues,
+    TrainingSettings,
     WorldSettings,
 )
 
@@ -105,7 +106,7 @@ def make_round(index: int, ids: list[str], *, ncells: int = 16, done: bool = Tru
         sampled_ids=ids[:2] if index else [],
         sample_seed=7 if index else None,
         seed=index,
-        hyperparameters={"hidden": [32, 32], "lr": 0.01},
+        hyperparameters=TrainingSettings(hidden_size=32, learning_rate=0.01),
         loss_curve=[3.0, 2.5, 2.25],
         state_reward=[0.5] * 80,
         policy=[[(a + m) % 4 for m in range(ncells)] for a in range(ncells)],

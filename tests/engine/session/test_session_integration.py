@@ -7,6 +7,8 @@ import subprocess
 import sys
 import threading
 
+import pytest
+
 from conftest import make_session
 
 from engine.session import SessionStore, WorldSettings
@@ -28,6 +30,20 @@ def test_world_settings_mirror_world_config() -> None:
     config_fields = {f.name: f.default for f in dataclasses.fields(WorldConfig)}
     settings_fields = {n: f.default for n, f in WorldSettings.model_fields.items()}
     assert settings_fields == config_fields
+
+
+def test_training_settings_mirror_irl_settings() -> None:
+    """A round's stored learner settings are `IRLSettings`' fields with its defaults."""
+    from engine.irl import IRLSettings
+    from engine.session import TrainingSettings
+
+    irl_fields = {f.name: f.default for f in dataclasses.fields(IRLSettings)}
+    stored = {n: f.default for n, f in TrainingSettings.model_fields.items()}
+    assert stored == irl_fields
+    paper = IRLSettings.paper()
+    assert TrainingSettings.of(paper).to_irl_settings() == paper
+    with pytest.raises(ValueError, match="hidden_size"):
+        TrainingSettings(hidden_size=0)  # the learner's own checks run on load
 
 
 def test_saves_from_several_threads_do_not_collide(store: SessionStore) -> None:

@@ -8,6 +8,7 @@ import pytest
 from conftest import make_session
 
 from engine.session import SCHEMA_VERSION, SessionError, SessionStore, migrate
+from engine.stages import Stage
 
 
 def _version0() -> dict:
@@ -48,7 +49,7 @@ def test_current_version_passes_through() -> None:
     assert migrate(data) is data
 
 
-@pytest.mark.parametrize(("version", "words"), [(3, "newer Wumpus TUI"), (-1, "whole number")])
+@pytest.mark.parametrize(("version", "words"), [(4, "newer Wumpus TUI"), (-1, "whole number")])
 def test_bad_versions(version: int, words: str) -> None:
     with pytest.raises(SessionError, match=words) as info:
         migrate({"schema_version": version}, "/x/s.json")
@@ -68,7 +69,48 @@ def test_a_version1_file_says_it_was_trained_by_the_paper_learner(store: Session
     store.folder.mkdir(parents=True)
     (store.folder / "v1-000001.json").write_bytes(json.dumps(data).encode())
     session = store.load("v1-000001")
-    assert session.schema_version == 2 and session.loop.learner == "paper"
+    assert session.schema_version == 3 and session.loop.learner == "paper"
     for record in session.rounds:
         assert record.training_weights == dict.fromkeys(record.training_set, 1.0)
     assert not any(d.excluded for d in session.demonstrations)
+
+
+def test_a_version2_round_gets_typed_settings_and_pipeline_notes(store: SessionStore) -> None:
+    """Schema 3 (issue 15): the free-form dict became the learner's settings and the
+    pipeline's notes, keyed by the stage names `stages_done` uses; nothing is lost."""
+    data = make_session(15, rounds=2).model_dump(by_alias=True, mode="json")
+    data["schema_version"] = 2
+    settings = {"hidden_size": 32, "learning_rate": 0.01, "reward_bound": 30.0}
+    notes = {"train_seed": 7, "iterations": 12, "stage_seconds": {"sample": 0.0, "train": 1.5}}
+    for record in data["rounds"]:
+        del record["pipeline"]
+        record["hyperparameters"] = {**settings, "pipeline": notes}
+    data["rounds"][1]["hyperparameters"] = {}  # a round drawn, not yet trained
+    store.folder.mkdir(parents=True)
+    (store.folder / "v2-000002.json").write_bytes(json.dumps(data).encode())
+    session = store.load("v2-000002")
+    first, second = session.rounds
+    assert first.hyperparameters is not None
+    assert (first.hyperparameters.hidden_size, first.hyperparameters.reward_bound) == (32, 30.0)
+    # What version 2 did not store, it did not use: no prior, the paper's free-sign reward.
+    assert (first.hyperparameters.reward_spread, first.hyperparameters.time_never_pays) == (
+        0.0,
+        False,
+    )
+    assert (first.pipeline.train_seed, first.pipeline.iterations) == (7, 12)
+    assert first.pipeline.stage_seconds == {Stage.SAMPLE: 0.0, Stage.TRAIN: 1.5}
+    assert second.hyperparameters is None and second.pipeline.train_seed is None
+    raw = json.loads(store.save(session).read_bytes())
+    assert raw["schema_version"] == 3 and "pipeline" not in raw["rounds"][0]["hyperparameters"]
+    assert raw["rounds"][0]["pipeline"]["stage_seconds"] == {"sampled": 0.0, "trained": 1.5}
+
+
+def test_a_version2_round_with_an_unknown_setting_is_refused_by_name(store: SessionStore) -> None:
+    data = make_session(15).model_dump(by_alias=True, mode="json")
+    data["schema_version"] = 2
+    del data["rounds"][0]["pipeline"]
+    data["rounds"][0]["hyperparameters"] = {"hidden_size": 32, "momentum": 0.9}
+    store.folder.mkdir(parents=True)
+    (store.folder / "odd-000003.json").write_bytes(json.dumps(data).encode())
+    with pytest.raises(SessionError, match="momentum"):
+        store.load("odd-000003")

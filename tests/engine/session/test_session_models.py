@@ -30,7 +30,7 @@ def test_nan_in_a_loss_curve_survives_the_round_trip(store: SessionStore) -> Non
 
 def test_file_has_the_documented_keys(store: SessionStore) -> None:
     data = json.loads(store.save(full_session()).read_bytes())
-    assert data["schema_version"] == 2
+    assert data["schema_version"] == 3
     assert set(data["world"]) >= {"map_name", "slip", "monster_start", "max_steps"}
     assert {"learner", "failure_weight", "recency_weight"} <= set(data["loop"])
     demo = data["demonstrations"][0]
