@@ -15,7 +15,10 @@ from __future__ import annotations
 import time
 import zlib
 from collections.abc import Iterator
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import httpx2
 
 MAX_REPLY_BYTES = 256 * 1024
 """Largest reply body read from a service, after decoding (256 KiB; a full explanation is
@@ -75,7 +78,7 @@ def bounded_chunks(
         yield tail
 
 
-def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> Any:
+def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> httpx2.BaseTransport:
     """An `httpx2` transport for one request: `timeout` seconds of wall clock from now, at most
     `max_bytes` of decoded body per response, no retries of its own."""
     import httpx2
@@ -102,15 +105,15 @@ def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> Any:
         httpx would use it (a client given a transport stops reading HTTPS_PROXY itself)."""
 
         def __init__(self) -> None:
-            self._inner: dict[str | None, Any] = {}
+            self._inner: dict[str | None, httpx2.HTTPTransport] = {}
 
-        def _transport_for(self, url: Any) -> Any:
+        def _transport_for(self, url: httpx2.URL) -> httpx2.HTTPTransport:
             proxy = environment_proxy(url.scheme, url.host)
             if proxy not in self._inner:
                 self._inner[proxy] = httpx2.HTTPTransport(retries=0, proxy=proxy)
             return self._inner[proxy]
 
-        def handle_request(self, request: Any) -> Any:
+        def handle_request(self, request: httpx2.Request) -> httpx2.Response:
             if time.monotonic() > deadline:
                 raise DeadlinePassed
             request.headers["Accept-Encoding"] = "identity"

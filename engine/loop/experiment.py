@@ -34,6 +34,7 @@ from engine.session.models import (
 from engine.stages import RoundProgress
 
 if TYPE_CHECKING:
+    from engine.explanation.base import Explainer
     from engine.irl import IRLSettings
 
 ROW_KEYS = (
@@ -168,7 +169,7 @@ class ExperimentResult:
 ProgressCallback = Callable[[ExperimentProgress], None]
 
 
-def _explainer(backend: Backend) -> Any:
+def _explainer(backend: Backend) -> Explainer:
     """The explainer of `backend`, its settings read from this process's environment.
 
     The experiment's own choice wins over WUMPUS_TUI_EXPLAINER (even a malformed one).

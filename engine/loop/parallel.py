@@ -28,6 +28,11 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from engine.errors import Cancelled
 
 if TYPE_CHECKING:
+    from concurrent.futures import Future
+    from multiprocessing.context import BaseContext
+    from multiprocessing.queues import Queue
+    from multiprocessing.synchronize import Event
+
     from engine.irl import IRLSettings
 
 Result = TypeVar("Result")
@@ -36,9 +41,9 @@ ProgressCallback = Callable[[Any], None]
 EventFilter = Callable[[Any], bool]
 """Whether a worker sends an event to the parent (the rest are dropped: the queue is a pipe)."""
 
-_worker_events: Any = None
+_worker_events: Queue[Any] | None = None
 """In a worker process only: the queue its progress events go to (set by `_init_worker`)."""
-_worker_stop: Any = None
+_worker_stop: Event | None = None
 """In a worker process only: the event the parent sets to stop every job."""
 _worker_forward: EventFilter | None = None
 """In a worker process only: which progress events are sent to the parent (None: all)."""
@@ -47,7 +52,7 @@ STOP_GRACE_SECONDS = 10.0
 """How long an interrupted run waits for its workers to stop before it kills them."""
 
 
-def _init_worker(events: Any, stop: Any, forward: EventFilter | None) -> None:
+def _init_worker(events: Queue[Any], stop: Event, forward: EventFilter | None) -> None:
     """Worker start-up: one torch/BLAS thread per process (two processes share two cores).
 
     Ctrl+C reaches every process of the terminal's group; workers ignore it and stop when
@@ -135,7 +140,7 @@ def _interrupts_held() -> Iterator[None]:
             signal.signal(sig, handler)
 
 
-def _context() -> Any:
+def _context() -> BaseContext:
     """The multiprocessing context: fork where the platform allows (cheap start, warm imports)."""
     methods = multiprocessing.get_all_start_methods()
     return multiprocessing.get_context("fork" if "fork" in methods else None)
@@ -143,7 +148,11 @@ def _context() -> Any:
 
 @contextlib.contextmanager
 def _pool(
-    workers: int, context: Any, events: Any, stop: Any, forward: EventFilter | None
+    workers: int,
+    context: BaseContext,
+    events: Queue[Any],
+    stop: Event,
+    forward: EventFilter | None,
 ) -> Iterator[ProcessPoolExecutor]:
     """A process pool whose workers report to `events` and stop when `stop` is set."""
     pool = ProcessPoolExecutor(
@@ -159,9 +168,9 @@ def _pool(
 
 
 def _collect(
-    futures: dict[Any, int],
+    futures: dict[Future[Any], int],
     results: dict[int, Any],
-    events: Any,
+    events: Queue[Any],
     progress: ProgressCallback | None,
 ) -> None:
     """Wait for every job, passing progress on; a failed job's error is raised here."""
@@ -175,7 +184,7 @@ def _collect(
 
 
 def _stop_workers(
-    pool: ProcessPoolExecutor, futures: dict[Any, int], events: Any, stop: Any
+    pool: ProcessPoolExecutor, futures: dict[Future[Any], int], events: Queue[Any], stop: Event
 ) -> None:
     """Cancel the jobs not started, ask the running ones to stop, and wait for them while
     reading their queue; kill any still running after `STOP_GRACE_SECONDS`.
@@ -199,7 +208,7 @@ def _stop_workers(
                 process.kill()
 
 
-def _drain(events: Any, progress: ProgressCallback | None) -> None:
+def _drain(events: Queue[Any], progress: ProgressCallback | None) -> None:
     """Pass the workers' queued progress events on to `progress`."""
     while True:
         try:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -12,6 +12,9 @@ from gymnasium import spaces
 from engine.world.config import WorldConfig
 from engine.world.dynamics import N_ACTIONS, sample_step
 from engine.world.render import HumanWindow, rgb_frame
+
+if TYPE_CHECKING:
+    from engine.world.maps import WorldMap
 
 
 class WumpusWorldEnv(gym.Env):
@@ -169,7 +172,7 @@ class WumpusWorldEnv(gym.Env):
         return {("a",): 0, ("s",): 1, ("d",): 2, ("w",): 3}
 
 
-def render_grid(world_map: Any, agent: int, monster: int) -> str:
+def render_grid(world_map: WorldMap, agent: int, monster: int) -> str:
     """The grid as lines of letters: A agent, M monster (X both), H, G, S, '.' ice, '+' track."""
     track = set(world_map.track)
     lines = []
