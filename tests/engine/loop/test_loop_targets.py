@@ -96,6 +96,22 @@ def test_the_explanations_help(rows: list[dict[str, Any]]) -> None:
     assert second >= 0.07, _shown(rows)
 
 
+def test_no_explainer_could_widen_the_round2_margin_to_the_target(
+    rows: list[dict[str, Any]],
+) -> None:
+    """Why the round-2 margin of DESIGN §13 (0.15) is out of reach for this learner: even an
+    `explained` condition at the optimum at every slip would beat today's `none` by less.
+
+    The ceiling is the mean over the slip levels of (optimum − `none`'s round-2 win rate):
+    (1.00 − 0.97) + (0.79 − 0.68) + (0.60 − 0.45), over 3, about 0.10. A tripwire, not a
+    target: if `none` ever learns less from the naive games, this fails, and the margin
+    assertion above should then be raised to what DESIGN asks."""
+    none = _means(rows, "none")
+    ceiling = statistics.fmean(OPTIMUM[slip] - none[(slip, 2)] for slip in OPTIMUM)
+    print(f"round-2 margin ceiling: {ceiling:.3f}")
+    assert ceiling < 0.15, _shown(rows)
+
+
 def test_round_zero_is_the_same_in_both_conditions(rows: list[dict[str, Any]]) -> None:
     """The pairing is real: both conditions start from the same naive games and learner."""
     difference = paired_difference(rows, "explained", "none")
