@@ -12,7 +12,6 @@ import os
 import threading
 from dataclasses import dataclass
 from pathlib import Path
-from types import TracebackType
 
 from engine.explanation.types import Backend
 from engine.file_limits import FileTooLarge
@@ -21,6 +20,7 @@ from engine.session.errors import SessionError, SessionSaveError, printable
 from engine.session.ids import check_session_id, clean_name, is_session_id, make_session_id
 from engine.session.lock import SessionLock
 from engine.session.models import Condition, LoopSettings, Session, WorldSettings
+from engine.session.open_session import OpenSession
 from engine.session.paths import check_folder_name, real_file
 from engine.session.status import SessionStatus, session_status
 from engine.session.storage import Storage, atomic_write, temporary_path
@@ -58,46 +58,6 @@ class SessionEntry:
     def ok(self) -> bool:
         """True if the file holds a valid session."""
         return self.error is None
-
-
-class OpenSession:
-    """A session held open by this process: its lock, its file, and the session itself.
-
-    The app keeps one while the user works and calls `save(new_session)` after every
-    demonstration and stage; `close()` (or leaving the `with` block) releases the lock.
-    """
-
-    def __init__(self, store: SessionStore, session: Session, path: Path, lock: SessionLock):
-        self.store = store
-        self.session = session
-        self.path = path
-        self.lock = lock
-
-    def save(self, session: Session | None = None) -> Path:
-        """Save `session` (default: the one held) atomically to the file, then hold it.
-
-        The handle is the session's one writer: a new session (sessions are frozen) becomes
-        `self.session` only once it is on disk, so a failed save leaves the last saved one.
-        """
-        session = self.session if session is None else session
-        path = self.store.save(session, path=self.path)
-        self.session = session
-        return path
-
-    def close(self) -> None:
-        """Release the lock (idempotent); unsaved changes are not saved."""
-        self.lock.release()
-
-    def __enter__(self) -> OpenSession:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 class SessionStore:
