@@ -25,7 +25,12 @@ async def test_round_with_the_real_pipeline(sessions_dir: Path) -> None:
     async with app.run_test(size=(80, 24), message_hook=hook) as pilot:
         await pilot.press("n", "enter")
         await play_round(pilot, app, 15)
-        await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen), timeout=120)
+        # The results screen is on the stack before it is composed: wait for its author line.
+        await wait_until(
+            pilot,
+            lambda: isinstance(app.screen, ResultsScreen) and bool(app.screen.query("#author")),
+            timeout=120,
+        )
         author = str(app.screen.query_one("#author").render())
         assert "offline" in author
         await pilot.press("c", "4")
