@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterator
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
     from engine.explanation import ExplainerSettings
@@ -44,7 +44,9 @@ class RoundRunner(Protocol):
         ...
 
 
-def session_explainer_settings(session: Session, settings: Any) -> Any:
+def session_explainer_settings(
+    session: Session, settings: ExplainerSettings | None
+) -> ExplainerSettings:
     """The explainer settings for `session`: its chosen backend, keys and models from `settings`.
 
     `settings` None reads the environment (DESIGN §8), as the CLI would; the session's
@@ -55,7 +57,7 @@ def session_explainer_settings(session: Session, settings: Any) -> Any:
     return resolve_explainer_settings(session.explainer, os.environ, base=settings)
 
 
-def round_sends_data_away(session: Session, settings: Any) -> bool:
+def round_sends_data_away(session: Session, settings: ExplainerSettings | None) -> bool:
     """True when this session's round will send its numbers to an online explainer.
 
     Decided from what the round really uses: the session's backend (not the environment's)
