@@ -166,7 +166,8 @@ async def test_a_stage_the_disk_cannot_hold_stops_the_round_in_plain_words(
         storage.full = True
         gate.set()  # the round yields its filled session: the App's save fails
         await wait_until(pilot, lambda: isinstance(app.screen, ErrorScreen))
-        assert "disk is full" in screen_text(app.screen)
+        # The dialog is on the stack before it is composed: wait for its words.
+        await wait_until(pilot, lambda: "disk is full" in screen_text(app.screen))
         await wait_until(pilot, lambda: not app.round_running)
         assert training.stopped
     [entry] = SessionStore(sessions_dir).list()
