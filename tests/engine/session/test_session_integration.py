@@ -8,7 +8,6 @@ import sys
 import threading
 
 import pytest
-
 from conftest import make_session
 
 from engine.session import SessionStore, WorldSettings
