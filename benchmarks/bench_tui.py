@@ -55,20 +55,22 @@ def first_frame(folder: Path, runs: int = 5) -> tuple[float, float]:
     return app, bare
 
 
-def _session(folder: Path, demonstrations: int) -> str:
+def _session(folder: Path, demonstrations: int, map_name: str = "4x4") -> str:
     """A saved session with `demonstrations` optimal games at slip 0.1 (ready to train)."""
     from engine.session import SessionStore, WorldSettings
     from engine.simulation import simulate_demonstrations
 
     store = SessionStore(folder)
-    session = store.new_session("bench", world=WorldSettings(slip=0.1))
+    session = store.new_session("bench", world=WorldSettings(map_name=map_name, slip=0.1))
     demos = simulate_demonstrations(session.world.to_config(), "optimal", demonstrations, 0)
     session = session.changed(demonstrations=demos)
     store.save(session)
     return session.id
 
 
-async def training_stall(folder: Path, *, warm: bool) -> tuple[float, float, float]:
+async def training_stall(
+    folder: Path, *, warm: bool, map_name: str = "4x4"
+) -> tuple[float, float, float]:
     """Longest lateness of a 10 ms timer while a real round trains; mean lateness; seconds.
 
     `warm`: the app starts on the home screen and its warm-up (torch's one-off import) ends
@@ -77,7 +79,7 @@ async def training_stall(folder: Path, *, warm: bool) -> tuple[float, float, flo
     """
     from wumpus_tui.factory import make_app
 
-    session_id = _session(folder, 15)
+    session_id = _session(folder, 15, map_name)
     app = make_app(folder, examples_dir=None, replay_autoplay=False)
     lateness: list[float] = []
     async with app.run_test(size=(80, 24)) as pilot:
@@ -98,6 +100,10 @@ async def training_stall(folder: Path, *, warm: bool) -> tuple[float, float, flo
         while app.round_running or time.perf_counter() - start < 0.2:
             await asyncio.sleep(0.02)
         seconds = time.perf_counter() - start
+        # Leave once the results are up: an app shut down while they mount fails to mount.
+        while type(app.screen).__name__ != "ResultsScreen" and time.perf_counter() - start < 60:
+            await asyncio.sleep(0.02)
+        await pilot.pause()
     return max(lateness, default=0.0), statistics.fmean(lateness or [0.0]), seconds
 
 
@@ -142,6 +148,9 @@ def main() -> None:
         app_start, bare = first_frame(root / "first")
         cold, _, cold_seconds = asyncio.run(training_stall(root / "cold", warm=False))
         stall, mean_late, seconds = asyncio.run(training_stall(root / "warm", warm=True))
+        # A 16x16 session's stage is ~0.8 MB to encode and write: the App saves it off the
+        # event loop (issue 15: the App is the one writer, not its UI thread's stall).
+        big, _, big_seconds = asyncio.run(training_stall(root / "big", warm=True, map_name="16x16"))
         median_key, worst_key = asyncio.run(key_to_redraw(root / "keys"))
     rows = [
         (
@@ -160,6 +169,13 @@ def main() -> None:
             verdict(stall <= STALL_TARGET),
         ),
         ("  mean timer lateness (s)", mean_late, "", "", f"round took {seconds:.2f} s"),
+        (
+            "  the same, a 16x16 round (s)",
+            big,
+            STALL_TARGET,
+            big / STALL_TARGET,
+            f"{verdict(big <= STALL_TARGET)}; {big_seconds:.1f} s",
+        ),
         (
             "  stall if the round starts at launch (s)",
             cold,

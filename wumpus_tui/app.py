@@ -328,9 +328,9 @@ class WumpusApp(App[int]):
         """Keep the latest progress and show it on the training screen."""
         self.rounds.progressed(message)
 
-    def on_round_advanced(self, message: messages.RoundAdvanced) -> None:
+    async def on_round_advanced(self, message: messages.RoundAdvanced) -> None:
         """A stage finished: save its session and make it the open one (the one writer)."""
-        self.rounds.advanced(message)
+        await self.rounds.advanced(message)
 
     def on_round_finished(self, message: messages.RoundFinished) -> None:
         """Every stage is saved: show the results."""

@@ -150,19 +150,27 @@ class RoundWorker:
         for screen in self._following():
             screen.show_progress(message.info, message.losses)
 
-    def advanced(self, message: RoundAdvanced) -> None:
-        """Save the stage's session through the App's workspace and make it the open one."""
-        if not self.listens(message.run):
+    async def advanced(self, message: RoundAdvanced) -> None:
+        """Save the stage's session to the run's open session and make it the open one.
+
+        The write runs in a thread, off the event loop (a 16x16 session takes ~80 ms to
+        encode and write); the App handles its messages one at a time, so the next stage,
+        the results or a quit wait for it, and the handle refuses a save once it is closed.
+        """
+        run = message.run
+        if not self.listens(run):
             return
         from engine.session import SessionError
 
         try:
-            self._app.workspace.save(message.session)
+            await asyncio.to_thread(run.open_session.save, message.session)
         except (SessionError, OSError) as error:
+            if not self.listens(run):
+                return  # the session was closed meanwhile: nothing of this run is kept
             # Not on disk: the round stops here, as if the stage had failed.
             self.cancel()
             self.close()
-            self._failed(message.run.round_index, error, f"{type(error).__name__}: {error}")
+            self._failed(run.round_index, error, f"{type(error).__name__}: {error}")
 
     def finished(self, message: RoundFinished) -> None:
         """Every stage is saved: show the results (and a cancel that came too late)."""

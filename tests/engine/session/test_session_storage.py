@@ -154,3 +154,39 @@ def test_plain_redaction_in_any_letter_case(case: object) -> None:
     secret = 'sk-Mixed"Case\\Key-123456789'
     text = f"error: key {case(secret)} refused"
     assert redact_plain(text, {"OPENAI_API_KEY": secret}) == f"error: key {REDACTED} refused"
+
+
+def test_a_closed_session_is_never_written_and_a_save_finishes_before_the_close(
+    tmp_path: Path,
+) -> None:
+    """The App saves a stage's session in a thread (issue 15): closing the session while that
+    save runs waits for it, and a save that comes after the close writes nothing."""
+    import threading
+
+    store = SessionStore(tmp_path)
+    handle = store.create("Closing")
+    path = handle.path
+    started, release = threading.Event(), threading.Event()
+    real_save = store.save
+
+    def slow_save(session, path=None):  # type: ignore[no-untyped-def]
+        started.set()
+        release.wait(5)
+        return real_save(session, path=path)
+
+    store.save = slow_save  # type: ignore[method-assign]
+    writer = threading.Thread(target=handle.save, args=(handle.session.changed(name="kept"),))
+    writer.start()
+    assert started.wait(5)
+    closer = threading.Thread(target=handle.close)
+    closer.start()
+    closer.join(0.2)
+    assert closer.is_alive()  # the close waits for the save in progress
+    release.set()
+    writer.join(5)
+    closer.join(5)
+    assert handle.closed and SessionStore(tmp_path).load(path).name == "kept"
+    before = path.read_bytes()
+    with pytest.raises(SessionSaveError, match="closed"):
+        handle.save(handle.session.changed(name="too late"))
+    assert path.read_bytes() == before
