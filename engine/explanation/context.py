@@ -64,16 +64,8 @@ class ExplanationContext:
         unknown = set(self.training_outcomes) - set(OUTCOME_WORDS)
         if unknown:
             raise ValueError(f"training_outcomes has unknown outcomes {sorted(unknown)}")
-        if not isinstance(self.world, WorldConfig):
-            world = self.world
-            config = WorldConfig(
-                map_name=world.map_name,
-                slip=world.slip,
-                monster_start=world.monster_start,
-                max_steps=world.max_steps,
-                map_seed=world.map_seed,
-            )
-            object.__setattr__(self, "world", config)
+        if not isinstance(self.world, WorldConfig):  # a session's WorldSettings: .to_config()
+            raise TypeError(f"world must be a WorldConfig, got {type(self.world).__name__}")
         object.__setattr__(self, "summary", tuple(self.summary))
         object.__setattr__(self, "previous", tuple(self.previous))
         object.__setattr__(self, "training_outcomes", dict(self.training_outcomes))

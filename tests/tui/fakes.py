@@ -93,7 +93,7 @@ def explanation(
     training = [session.demonstration(i) for i in training_ids]
     left_out = [d for d in session.demonstrations if d.round <= index and d.excluded]
     context = ExplanationContext(
-        world=session.world,
+        world=session.world.to_config(),
         summary=SUMMARY,
         evaluation=evaluation(win),
         round_number=index,
