@@ -11,6 +11,7 @@ want the final session (and a `save` per stage).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -261,15 +262,17 @@ def _learn(run: _Run, message: str) -> LearnedReward:
         run.report(Stage.TRAIN, iteration / cap, step, loss)
 
     run.report(Stage.TRAIN, 0.0, message)
-    return learn_reward(
+    learned = learn_reward(
         run.session.world.to_config(),
         demos,
         seed=run.record.seed,
-        settings=settings,
+        # Every iteration is reported: the round's one throttle is `run.report`'s.
+        settings=dataclasses.replace(settings, progress_interval=0.0),
         weights=weights,
         progress=on_progress,
         should_stop=run.should_stop,
     )
+    return dataclasses.replace(learned, settings=settings)  # what it keeps: the settings given
 
 
 def _train(run: _Run) -> Changes:
