@@ -95,8 +95,6 @@ class Workspace:
         disk; raises `SessionError` or `OSError`, leaving the open session as it was."""
         if self.current is None:
             raise RuntimeError("no session is open")
-        if session is None:
-            return self.current.save()
         return self.current.save(session)
 
     def close(self) -> None:

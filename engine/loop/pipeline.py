@@ -33,6 +33,7 @@ from engine.session.models import (
     ShapValues,
     TrainingSettings,
 )
+from engine.session.replaced import replaced
 from engine.session.status import round_complete
 from engine.stages import PIPELINE_STAGES, ProgressListener, ProgressThrottle, Stage
 
@@ -111,20 +112,20 @@ class _Run:
 
     def pipeline_notes(self, **values: Any) -> Changes:
         """The record's `pipeline` notes with `values` added."""
-        return {
-            "pipeline": PipelineNotes.model_validate({**self.record.pipeline.__dict__, **values})
-        }
+        return {"pipeline": replaced(self.record.pipeline, **values)}
 
     def finish(self, stage: Stage, changes: Changes, seconds: float) -> Session:
-        """A new record with the stage's `changes`, its time and its name; the new session."""
-        record = self.record.model_copy(update=changes)
-        times = {**record.pipeline.stage_seconds, stage: round(seconds, 4)}
-        pipeline = PipelineNotes.model_validate(
-            {**record.pipeline.__dict__, "stage_seconds": times}
-        )
-        self.record = RoundRecord.model_validate(
-            {**record.__dict__, "pipeline": pipeline, "stages_done": [*record.stages_done, stage]}
-        )
+        """A new record with the stage's `changes`, its time and its name; the new session.
+
+        One validation of the record per stage (a 16x16 policy is 65,536 numbers)."""
+        notes: PipelineNotes = changes.get("pipeline", self.record.pipeline)
+        times = {**notes.stage_seconds, stage: round(seconds, 4)}
+        fields = {
+            **changes,
+            "pipeline": replaced(notes, stage_seconds=times),
+            "stages_done": [*self.record.stages_done, stage],
+        }
+        self.record = replaced(self.record, **fields)
         self.session = self.session.with_round(self.record)
         return self.session
 

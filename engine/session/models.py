@@ -17,6 +17,7 @@ from engine.demonstrations import Demonstration, now_iso
 from engine.explanation.types import Backend
 from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
+from engine.session.replaced import replaced
 from engine.session.round_record import MAX_FREE_DEPTH as MAX_FREE_DEPTH
 from engine.session.round_record import Choice as Choice
 from engine.session.round_record import PipelineNotes as PipelineNotes
@@ -257,10 +258,7 @@ class Session(BaseModel):
         bare `model_copy(update=...)`, a change that would make the file unloadable raises
         here (pydantic's `ValidationError`, a `ValueError`), where it was made.
         """
-        unknown = sorted(set(fields) - set(type(self).model_fields))
-        if unknown:
-            raise ValueError(f"a session has no field {', '.join(unknown)}")
-        return type(self).model_validate({**self.__dict__, **fields})
+        return replaced(self, **fields)
 
     def with_demonstration(self, demonstration: Demonstration) -> Session:
         """This session with one more finished demonstration."""
@@ -277,17 +275,13 @@ class Session(BaseModel):
 
     def with_round_changes(self, index: int, **fields: Any) -> Session:
         """This session with fields of round `index` changed (rating, choice, stages_done)."""
-        record = self.rounds[index]
-        unknown = sorted(set(fields) - set(type(record).model_fields))
-        if unknown:
-            raise ValueError(f"a round has no field {', '.join(unknown)}")
-        return self.with_round(type(record).model_validate({**record.__dict__, **fields}))
+        return self.with_round(replaced(self.rounds[index], **fields))
 
     def with_excluded(self, demonstration_id: str, excluded: bool) -> Session:
         """This session with one game left out of learning (or taken back); KeyError if none."""
         self.demonstration(demonstration_id)
         demonstrations = [
-            d.model_copy(update={"excluded": excluded}) if d.id == demonstration_id else d
+            replaced(d, excluded=excluded) if d.id == demonstration_id else d
             for d in self.demonstrations
         ]
         return self.changed(demonstrations=demonstrations)
