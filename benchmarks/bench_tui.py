@@ -107,6 +107,42 @@ async def training_stall(
     return max(lateness, default=0.0), statistics.fmean(lateness or [0.0]), seconds
 
 
+async def save_stall(folder: Path, repeats: int = 3) -> tuple[float, float, int]:
+    """Longest lateness of a 10 ms timer while the App saves the session in `folder` through
+    its writer (in a thread, as every game, rating and stage is saved), and while the same
+    save runs on the event loop (what a game's save did before issue 15); the file's bytes."""
+    from engine.session import SessionStore
+    from wumpus_tui.factory import make_app
+
+    (entry,) = SessionStore(folder).list()
+    app = make_app(folder, examples_dir=None, replay_autoplay=False, warm_up=False)
+    late = {"thread": 0.0, "loop": 0.0}
+    async with app.run_test(size=(80, 24)) as pilot:
+        app.open_session(entry.id)
+        await pilot.pause()
+        expected = [time.perf_counter() + 0.01]
+        measuring = [""]
+
+        def tick() -> None:
+            now = time.perf_counter()
+            if measuring[0]:
+                late[measuring[0]] = max(late[measuring[0]], now - expected[0])
+            expected[0] = now + 0.01
+
+        app.set_interval(0.01, tick)
+        for _ in range(repeats):
+            for way in ("loop", "thread"):
+                await asyncio.sleep(0.05)
+                measuring[0] = way
+                if way == "loop":
+                    app.workspace.save()
+                else:
+                    await app.writer.save()
+                await asyncio.sleep(0.05)  # the tick after a blocked loop records the stall
+                measuring[0] = ""
+    return late["thread"], late["loop"], entry.path.stat().st_size
+
+
 async def key_to_redraw(folder: Path, presses: int = 60) -> tuple[float, float]:
     """Median and worst seconds from a movement key to the end of the grid's redraw."""
     from wumpus_tui.factory import make_app
@@ -151,6 +187,9 @@ def main() -> None:
         # A 16x16 session's stage is ~0.8 MB to encode and write: the App saves it off the
         # event loop (issue 15: the App is the one writer, not its UI thread's stall).
         big, _, big_seconds = asyncio.run(training_stall(root / "big", warm=True, map_name="16x16"))
+        # The same 16x16 session (a trained round: its policy and SHAP values) saved once
+        # more, as after a game or a rating: through the writer, and on the event loop.
+        save_thread, save_loop, save_bytes = asyncio.run(save_stall(root / "big"))
         median_key, worst_key = asyncio.run(key_to_redraw(root / "keys"))
     rows = [
         (
@@ -175,6 +214,20 @@ def main() -> None:
             STALL_TARGET,
             big / STALL_TARGET,
             f"{verdict(big <= STALL_TARGET)}; {big_seconds:.1f} s",
+        ),
+        (
+            "longest stall saving a 16x16 session (s)",
+            save_thread,
+            STALL_TARGET,
+            save_thread / STALL_TARGET,
+            f"{verdict(save_thread <= STALL_TARGET)}; {save_bytes / 1e6:.1f} MB",
+        ),
+        (
+            "  the same save on the event loop (s)",
+            save_loop,
+            "",
+            save_thread / save_loop,
+            "ratio writer/on-loop",
         ),
         (
             "  stall if the round starts at launch (s)",

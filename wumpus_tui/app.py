@@ -1,9 +1,9 @@
 """The Textual app: the App that holds the open session and decides which screen comes next.
 
 The App holds what must outlive a screen (the workspace with the open session and its lock,
-the round worker) and is the session's one writer: screens call its methods with what the
-user did, the round worker posts each new session, and only the App saves (through the
-Textual-free `Workspace`). It picks the screen the session's status calls for, so a resume
+the round worker) and is the session's one writer: screens post what the user did
+(`session_edits`), the round worker posts each new session, and only the App saves (through
+the Textual-free `Workspace`). It picks the screen the session's status calls for, so a resume
 lands where the user left. `factory.py` builds it.
 """
 
@@ -24,14 +24,14 @@ from textual.worker import Worker, WorkerState
 from wumpus_tui.exits import Exits
 from wumpus_tui.round_worker import RoundWorker, warm_up
 from wumpus_tui.screens import ListsSessions
+from wumpus_tui.session_edits import SessionWriter
 from wumpus_tui.theme import DEFAULT_THEME, HIGH_CONTRAST, HIGH_CONTRAST_THEME, UISettings
 from wumpus_tui.workspace import Workspace
 
 if TYPE_CHECKING:
-    from engine.demonstrations import Demonstration
-    from engine.session import Interview, OpenSession, Session, SessionStore
+    from engine.session import OpenSession, Session, SessionStore
     from engine.stages import RoundProgress
-    from wumpus_tui import messages
+    from wumpus_tui import messages, session_edits
     from wumpus_tui.factory import AppOptions
     from wumpus_tui.pipeline import RoundRunner
 
@@ -66,6 +66,7 @@ class WumpusApp(App[int]):
         self.workspace = Workspace(sessions_dir, store=options.store, clock=options.clock)
         self.rounds = RoundWorker(self)
         self.exits = Exits(self)
+        self.writer = SessionWriter(self)
         self.explainer_settings = options.explainer_settings
         self.seed = options.seed
         self.clock = options.clock
@@ -264,33 +265,21 @@ class WumpusApp(App[int]):
         self.rounds.close()
         self.workspace.close()
 
-    def record_demonstration(self, demonstration: Demonstration) -> bool:
-        """Add a finished game to the session and save at once; False if the save failed.
+    async def on_game_finished(self, message: session_edits.GameFinished) -> None:
+        """A game ended: add it and save it (the one writer), then tell the screen."""
+        await self.writer.apply(message)
 
-        The game stays in the open session even then: the next save (the quit's) writes it.
-        """
-        self.replace_session(self._open().with_demonstration(demonstration))
-        return self.save()
+    async def on_round_changed(self, message: session_edits.RoundChanged) -> None:
+        """A round was seen or rated: change it and save it, then tell the screen."""
+        await self.writer.apply(message)
 
-    def update_round(self, index: int, **fields: Any) -> bool:
-        """Change fields of a round (rating, choice, stages done) and save; False if the save
-        failed (the change is kept for the next save, as for a game)."""
-        self.replace_session(self._open().with_round_changes(index, **fields))
-        return self.save()
+    async def on_game_exclusion_changed(self, message: session_edits.GameExclusionChanged) -> None:
+        """A game left out of learning (or taken back): saved, then the screen is told."""
+        await self.writer.apply(message)
 
-    def set_excluded(self, demonstration_id: str, excluded: bool) -> bool:
-        """Leave a game out of learning (or take that back); saved, else nothing changes."""
-        return self.save(self._open().with_excluded(demonstration_id, excluded))
-
-    def finish_interview(self, interview: Interview) -> bool:
-        """Store the closing interview's answers; saved, else nothing changes."""
-        return self.save(self._open().changed(interview=interview))
-
-    def _open(self) -> Session:
-        session = self.session
-        if session is None:
-            raise RuntimeError("no session is open")
-        return session
+    async def on_interview_answered(self, message: session_edits.InterviewAnswered) -> None:
+        """The closing interview's answers: saved, then the screen is told."""
+        await self.writer.apply(message)
 
     # -- the round ---------------------------------------------------------------------------
 

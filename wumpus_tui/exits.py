@@ -43,8 +43,11 @@ class Exits:
             return None
         await app.stop_round()
         for screen in app.screen_stack:  # typed answers (the interview) join the session
-            if isinstance(screen, HoldsTypedWork) and app.session is not None:
-                app.replace_session(screen.with_typed_work(app.session))
+            session = app.session
+            if isinstance(screen, HoldsTypedWork) and session is not None:
+                typed = screen.typed_interview(session)
+                if typed is not None:
+                    app.replace_session(session.changed(interview=typed))
         return app.try_save()
 
     async def quit(self) -> None:

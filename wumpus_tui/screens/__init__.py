@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 from textual.screen import Screen
 
 if TYPE_CHECKING:
-    from engine.session import Session, SessionStatus
+    from engine.session import Interview, Session, SessionStatus
     from engine.stages import RoundProgress
 
 
@@ -34,8 +34,9 @@ class FollowsRound(Protocol):
 class HoldsTypedWork(Protocol):
     """A screen holding typed work not yet in the session (the interview's answers)."""
 
-    def with_typed_work(self, session: Session) -> Session:
-        """`session` with what is typed on the screen (taken in before a quit's save)."""
+    def typed_interview(self, session: Session) -> Interview | None:
+        """The interview as typed on the screen, unsaved (the App takes it in before a
+        quit's save); None when there is nothing to take in."""
         ...
 
 

@@ -1,7 +1,8 @@
 """`WumpusScreen`: a screen that reaches the App as the typed `WumpusApp`.
 
-Why: screens call the App's methods (open, save, record a game, show the next phase); typed,
-a misspelt one is caught by the checker instead of by a person at the keyboard. The App is
+Why: screens call the App's methods (open a session, show the next phase, push a screen) and
+post it what the user did (`session_edits`); typed, a misspelt method is caught by the
+checker instead of by a person at the keyboard. The App is
 imported for annotations only (the App imports the screens).
 """
 

@@ -21,6 +21,7 @@ from engine.session import session_status
 from wumpus_tui.episode import YOUR_OUTCOME_WORDS, LiveEpisode, episode_seed
 from wumpus_tui.reminders import reminder_text
 from wumpus_tui.screens.base import WumpusScreen
+from wumpus_tui.session_edits import GameExclusionChanged, GameFinished
 from wumpus_tui.widgets.world_grid import WorldGrid
 
 if TYPE_CHECKING:
@@ -65,6 +66,8 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.last_outcome = "—"
         self.game_over = False
         self.round_complete = False
+        self.saving = False
+        """The App is saving the finished game or its exclusion: Space, x and g wait."""
         self.last_demo_id: str | None = None
         """The game that just ended (the one `x` leaves out), while its board is shown."""
         self.episode = self._new_episode()
@@ -73,16 +76,17 @@ class DemonstrationScreen(WumpusScreen[None]):
         """Offer "Next game" while a finished game is on screen ("Teach the agent" after the
         round's last), "Restart" only during a game."""
         if action == "next_game":
-            return self.game_over and not self.round_complete
+            return self.game_over and not self.round_complete and not self.saving
         if action == "train":
-            return self.round_complete
+            return self.round_complete and not self.saving
         if action == "restart":
             return not self.game_over
         if action in ("exclude", "include"):
             demo = self._last_demo()
-            return demo is not None and demo.excluded == (action == "include")
+            excluded = action == "include"
+            return demo is not None and demo.excluded == excluded and not self.saving
         if action == "games":
-            return self.game_over
+            return self.game_over and not self.saving
         return True
 
     @property
@@ -201,6 +205,8 @@ class DemonstrationScreen(WumpusScreen[None]):
         """One step; when the episode ends, save it and start the next (or train)."""
         message.stop()
         if self.game_over:
+            if self.saving:
+                return
             self.query_one("#demo-last", Static).update(
                 f"Last game: {self.last_outcome}\n[b]{self._next()}[/b]"
             )
@@ -211,21 +217,23 @@ class DemonstrationScreen(WumpusScreen[None]):
             grid.state = self.episode.state
             self._show_counts(steps_only=True)
             return
-        app = self.wumpus
-        session = self.session
-        status = session_status(session)
-        demo = self.episode.to_demonstration(
-            session.next_demonstration_id(), status.round, app.clock
-        )
-        app.record_demonstration(demo)  # kept even if the save failed (the error is shown)
-        session = self.session
-        self.last_demo_id = demo.id
-        self.last_outcome = f"{session.game_label(demo.id)}, {self._outcome_words(demo)}. Saved."
-        after = session_status(session)
-        # The last game of the round stays on screen too: training starts on Space.
-        self.round_complete = after.phase not in ("demonstrating", "correcting")
-        self.game_over = True
+        # The App numbers, adds and saves the game; until it answers, Space, x and g wait.
+        self.game_over = self.saving = True
         grid.state = self.episode.state
+        self.query_one("#demo-last", Static).update("Last game: saving…")
+        self.refresh_bindings()
+        self.wumpus.post_message(GameFinished(self, self.episode, then=self._game_saved))
+
+    def _game_saved(self, error: str | None) -> None:
+        """The App added the game (kept even if the save failed: the error is shown)."""
+        self.saving = False
+        session = self.session
+        demo = session.demonstrations[-1]
+        self.last_demo_id = demo.id
+        saved = "Saved." if error is None else "Not saved yet (see the message)."
+        self.last_outcome = f"{session.game_label(demo.id)}, {self._outcome_words(demo)}. {saved}"
+        # The last game of the round stays on screen too: training starts on Space.
+        self.round_complete = session_status(session).phase not in ("demonstrating", "correcting")
         self._show_counts()
         self._show_last()
         self.refresh_bindings()
@@ -248,12 +256,12 @@ class DemonstrationScreen(WumpusScreen[None]):
 
     def action_train(self) -> None:
         """After the round's last game: on to training (the game is already saved)."""
-        if self.round_complete:
+        if self.round_complete and not self.saving:
             self.wumpus.show_phase()
 
     def action_next_game(self) -> None:
         """Leave the finished board and start the next game."""
-        if not self.game_over or self.round_complete:
+        if not self.game_over or self.round_complete or self.saving:
             return
         self.game_over = False
         self.attempt = 0
@@ -265,10 +273,18 @@ class DemonstrationScreen(WumpusScreen[None]):
     def _set_excluded(self, excluded: bool) -> None:
         """Leave the finished game out of learning, or take that back; saved at once."""
         demo = self._last_demo()
-        if demo is None:
+        if demo is None or self.saving:
             return
-        if not self.wumpus.set_excluded(demo.id, excluded):
-            return  # not on disk, so nothing changed (the error is on screen)
+        self.saving = True
+        self.wumpus.post_message(
+            GameExclusionChanged(self, demo.id, excluded, then=self._exclusion_saved)
+        )
+
+    def _exclusion_saved(self, error: str | None) -> None:
+        """Saved: show what the round now needs (a failure changed nothing, and is shown)."""
+        self.saving = False
+        if error is not None:
+            return
         after = session_status(self.session)
         self.round_complete = after.phase not in ("demonstrating", "correcting")
         self._show_counts()

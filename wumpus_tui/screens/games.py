@@ -16,6 +16,7 @@ from textual.widgets.option_list import Option
 
 from wumpus_tui.games import GameRow, game_rows, toggle_note
 from wumpus_tui.screens.base import WumpusScreen
+from wumpus_tui.session_edits import GameExclusionChanged
 from wumpus_tui.widgets.marked_list import MarkedOptionList
 
 INTRO = (
@@ -32,6 +33,11 @@ class GamesScreen(WumpusScreen[None]):
         Binding("x", "toggle", "Leave out / take back"),
         Binding("escape,g", "back", "Back", key_display="esc"),
     ]
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.saving = False
+        """The App is saving a change: the next x waits for it."""
 
     def compose(self) -> ComposeResult:
         """Heading, what leaving out does, the list, and the last change in words."""
@@ -76,11 +82,19 @@ class GamesScreen(WumpusScreen[None]):
         if option is None or option.id is None:
             return
         demo = self.session.demonstration(option.id)
-        if not self.wumpus.set_excluded(demo.id, not demo.excluded):
-            return  # not on disk, so nothing changed (the error is on screen)
-        row = next(row for row in self.rows() if row.demo_id == demo.id)
-        games.set_prompt(games.get_option_index(demo.id), row.text())
-        self.query_one("#games-note", Static).update(toggle_note(self.session, row))
+        if self.saving:
+            return  # a change is being saved: a press read against the old list would undo it
+        self.saving = True
+
+        def saved(error: str | None) -> None:
+            self.saving = False
+            if error is not None:
+                return  # not on disk, so nothing changed (the error is on screen)
+            row = next(row for row in self.rows() if row.demo_id == demo.id)
+            games.set_prompt(games.get_option_index(demo.id), row.text())
+            self.query_one("#games-note", Static).update(toggle_note(self.session, row))
+
+        self.wumpus.post_message(GameExclusionChanged(self, demo.id, not demo.excluded, saved))
 
     def action_back(self) -> None:
         """Back to the screen this list was opened from."""

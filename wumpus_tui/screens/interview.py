@@ -1,6 +1,6 @@
 """`InterviewScreen`: the paper's six closing questions; the answers are saved in the session.
 
-Answers typed but not yet saved are taken in by a quit or SIGHUP (`with_typed_work`) as
+Answers typed but not yet saved are taken in by a quit or SIGHUP (`typed_interview`) as
 an interview without `completed_at`, so the session resumes here with them filled in.
 """
 
@@ -16,6 +16,7 @@ from textual.widgets import Footer, Input, Static
 
 from engine.session import INTERVIEW_QUESTIONS, Interview, Session
 from wumpus_tui.screens.base import WumpusScreen
+from wumpus_tui.session_edits import InterviewAnswered
 from wumpus_tui.widgets.field_label import FieldLabel, mark_focused
 
 
@@ -75,18 +76,17 @@ class InterviewScreen(WumpusScreen[None]):
                 answers[key] = value
         return answers
 
-    def with_typed_work(self, session: Session) -> Session:
-        """`session` with the typed answers as an unfinished interview (taken in before a
-        quit's save); unchanged once the interview is finished or nothing was typed."""
+    def typed_interview(self, session: Session) -> Interview | None:
+        """The typed answers as an unfinished interview, for the App to take in before a
+        quit's save; None once the interview is finished or when nothing was typed."""
         if not self.is_mounted:
-            return session
+            return None
         if session.interview is not None and session.interview.completed_at is not None:
-            return session
+            return None
         answers = self.answers()
         if not answers and session.interview is None:
-            return session
-        unfinished = Interview(answers=answers, completed_at=None)
-        return session.changed(interview=unfinished)
+            return None
+        return Interview(answers=answers, completed_at=None)
 
     def action_next_question(self) -> None:
         """Next question at once (focus moves before the next key is routed), or save after
@@ -109,8 +109,13 @@ class InterviewScreen(WumpusScreen[None]):
         """Store the answers in the session, save, and show the final results."""
         app = self.wumpus
         interview = Interview(answers=self.answers(), completed_at=app.clock())
-        if not app.finish_interview(interview):  # the error is on screen; stay, answers kept
-            return
+        app.post_message(InterviewAnswered(self, interview, then=self._answers_saved))
+
+    def _answers_saved(self, error: str | None) -> None:
+        """Saved: the final results and a thank-you; a failure stays here, answers kept."""
+        if error is not None:
+            return  # the error is on screen
+        app = self.wumpus
         app.show_phase()
         # A message that stays until read (issue 13): a toast may go by unseen, and the
         # person could not tell whether the answers were kept.

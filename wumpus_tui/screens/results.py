@@ -17,6 +17,7 @@ from engine.session import RoundRecord
 from engine.stages import Stage
 from wumpus_tui.games import learned_from_line
 from wumpus_tui.screens.base import WumpusScreen
+from wumpus_tui.session_edits import RoundChanged
 from wumpus_tui.widgets.round_history import RoundHistory
 from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, ShapChart
 from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
@@ -173,9 +174,8 @@ class ResultsScreen(WumpusScreen[None]):
         self.query_one("#explanation-box").focus()
         record = self.record
         if not self.finished and Stage.REVIEW not in record.stages_done:
-            self.wumpus.update_round(
-                self.round_index, stages_done=[*record.stages_done, Stage.REVIEW]
-            )
+            stages = [*record.stages_done, Stage.REVIEW]
+            self.wumpus.post_message(RoundChanged(self, self.round_index, stages_done=stages))
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Correct and finish while the session goes on; home once it is finished."""
@@ -203,10 +203,18 @@ class ResultsScreen(WumpusScreen[None]):
             stages = [*record.stages_done]
             if Stage.RATE not in stages:
                 stages.append(Stage.RATE)
-            self.wumpus.update_round(
-                self.round_index, rating=rating, choice=choice, stages_done=stages
+            # The next screen follows once the rating is in the session (kept even if the
+            # save failed: the error is shown, and the next save writes it).
+            self.wumpus.post_message(
+                RoundChanged(
+                    self,
+                    self.round_index,
+                    then=lambda error: self.wumpus.show_phase(),
+                    rating=rating,
+                    choice=choice,
+                    stages_done=stages,
+                )
             )
-            self.wumpus.show_phase()
 
         self.wumpus.push_screen(RatingScreen(self.round_index, choice), rated)
 

@@ -1,0 +1,173 @@
+"""Screens post what the user did; the App alone changes and saves the session, off the event
+loop (issue 15): a slow disk never freezes the screen, a key typed during the save waits for
+it, and a failed save says so without losing the game."""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from textual import events
+
+from engine.session import SessionStore, Storage
+from tests.tui.conftest import PATH_KEYS, build_app, play_one, saved_session, wait_until
+from tests.tui.fakes import FullDisk
+from wumpus_tui.episode import LiveEpisode
+from wumpus_tui.screens.demonstration import DemonstrationScreen
+from wumpus_tui.screens.error import ErrorScreen
+from wumpus_tui.session_edits import GameFinished
+
+
+class SlowDisk(Storage):
+    """Storage whose writes take `seconds` and note the thread that made them."""
+
+    def __init__(self, seconds: float) -> None:
+        self.seconds = seconds
+        self.writers: list[str] = []
+        self.spans: list[tuple[float, float]] = []
+        """When each write started and ended (monotonic seconds)."""
+
+    def write_new(self, path: Any, data: bytes) -> None:
+        """Write after a wait, like a busy or remote disk."""
+        self.writers.append(threading.current_thread().name)
+        start = time.monotonic()
+        time.sleep(self.seconds)
+        super().write_new(path, data)
+        self.spans.append((start, time.monotonic()))
+
+
+def _on_disk(folder: Path) -> Any:
+    (entry,) = SessionStore(folder).list()
+    return SessionStore(folder).load(entry.path)
+
+
+def _burst(app: Any, keys: list[str]) -> None:
+    """Send keys all at once, as a fast typist or a laggy SSH link does."""
+    for key in keys:
+        event = events.Key(key, key if len(key) == 1 else None)
+        event.set_sender(app)
+        app._driver.send_message(event)
+
+
+async def test_a_finished_game_is_saved_in_a_thread_and_the_screen_keeps_drawing(
+    sessions_dir: Path,
+) -> None:
+    saved_session(sessions_dir)
+    disk = SlowDisk(0.3)
+    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        disk.writers.clear()
+        ticks: list[float] = []
+        timer = app.set_interval(0.02, lambda: ticks.append(time.monotonic()))
+        await play_one(pilot, app)
+        timer.stop()
+        screen = app.screen
+        assert isinstance(screen, DemonstrationScreen)
+        assert "Saved." in str(screen.query_one("#demo-last").render())
+    assert disk.writers and threading.main_thread().name not in disk.writers
+    # The event loop ran on while the 0.3 s write went on: its timer fired during the write.
+    (start, end), *_ = disk.spans
+    assert any(start < tick < end for tick in ticks)
+    assert len(_on_disk(sessions_dir).demonstrations) == 1
+
+
+async def test_a_key_typed_while_the_rounds_last_game_is_saved_waits_for_the_save(
+    sessions_dir: Path,
+) -> None:
+    """Space typed while the round's last game is being written acts on the saved session:
+    the App takes the next key only after the save, so Space trains (the round is complete)
+    instead of being read against a session without the game."""
+    from wumpus_tui.screens.training import TrainingScreen
+
+    saved_session(sessions_dir, demonstrations=14)
+    disk = SlowDisk(0.3)
+    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        screen = app.screen
+        assert isinstance(screen, DemonstrationScreen)
+        await pilot.press(*PATH_KEYS[:-1])
+        assert not screen.game_over, "the path ended early: this test needs its last step"
+        _burst(app, [PATH_KEYS[-1]])
+        await wait_until(pilot, lambda: screen.saving)
+        _burst(app, ["space"])  # during the 0.3 s write
+        await wait_until(pilot, lambda: isinstance(app.screen, TrainingScreen))
+        assert len(disk.writers) >= 1
+        assert len(app.session.demonstrations) == 15
+    assert len(_on_disk(sessions_dir).demonstrations) == 15
+
+
+async def test_a_game_the_disk_cannot_hold_is_kept_and_said_so(sessions_dir: Path) -> None:
+    saved_session(sessions_dir)
+    disk = FullDisk()
+    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        disk.full = True
+        await play_one(pilot, app)
+        await wait_until(pilot, lambda: isinstance(app.screen, ErrorScreen))
+        await pilot.press("escape")
+        screen = app.screen
+        assert isinstance(screen, DemonstrationScreen)
+        assert "Not saved yet" in str(screen.query_one("#demo-last").render())
+        assert len(app.session.demonstrations) == 1  # kept in memory
+        assert _on_disk(sessions_dir).demonstrations == []
+        disk.full = False  # space is back: the quit's save writes the game
+        await pilot.press("q")
+    assert app.return_code == 0
+    assert len(_on_disk(sessions_dir).demonstrations) == 1
+
+
+async def test_a_reply_to_a_screen_that_has_left_is_not_delivered(sessions_dir: Path) -> None:
+    session = saved_session(sessions_dir)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        gone = DemonstrationScreen()  # never on the stack, like a screen already closed
+        episode = LiveEpisode.start(session.world.to_config(), 0)
+        for action in (1, 1, 2, 1, 2, 2):  # down, down, right, down, right, right
+            if episode.move(action):
+                break
+        assert episode.outcome is not None
+        replies: list[str | None] = []
+        await app.writer.apply(GameFinished(gone, episode, then=replies.append))
+        assert replies == []  # not called back
+        assert len(app.session.demonstrations) == 1  # the game itself is kept and saved
+    assert len(_on_disk(sessions_dir).demonstrations) == 1
+
+
+SESSION_WRITES = {
+    "replace_session",
+    "try_save",
+    "with_demonstration",
+    "with_round",
+    "with_round_changes",
+    "with_excluded",
+    "changed",
+    "model_copy",
+}
+"""What changes or saves a session: the App's writer calls these, a screen never does."""
+
+
+def test_screens_and_widgets_never_change_or_save_the_session() -> None:
+    import ast
+
+    package = Path(__file__).parents[2] / "wumpus_tui"
+    found = []
+    for path in sorted([*package.glob("screens/*.py"), *package.glob("widgets/*.py")]):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Attribute) and node.attr in SESSION_WRITES:
+                found.append(f"{path.name}:{node.lineno} .{node.attr}")
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+                receiver = ast.unparse(node.func.value)
+                if node.func.attr == "save" and receiver in ("self.wumpus", "app", "self.app"):
+                    found.append(f"{path.name}:{node.lineno} {receiver}.save")
+            if isinstance(node, ast.Assign | ast.AugAssign):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                for target in targets:
+                    if isinstance(target, ast.Attribute) and target.attr == "session":
+                        found.append(f"{path.name}:{node.lineno} assigns .session")
+    assert found == []

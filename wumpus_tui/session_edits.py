@@ -1,0 +1,147 @@
+"""What a screen asks of the open session, as messages, and the App's writer that carries it out.
+
+Why (issue 15): the App is the session's one writer. Screens never change the session; they
+post what the user did (a game finished, a round seen or rated, a game left out, the
+interview answered) and the App applies it, saves it in a thread (a 16x16 session is 800 KB,
+80 ms to encode and write: too long for the event loop) and then calls the screen back with
+the outcome. Messages up, calls down: the App handles one message at a time, so the next key
+(queued behind the edit on the App) reaches a screen that already shows the saved game, and a
+quit never overlaps a save.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from textual.message import Message
+
+if TYPE_CHECKING:
+    from textual.screen import Screen
+
+    from engine.session import Interview, Session
+    from wumpus_tui.app import WumpusApp
+    from wumpus_tui.episode import LiveEpisode
+
+SavedReply = Callable[[str | None], object]
+"""Called on the event loop once the edit is settled: the save's failure in words, or None."""
+
+
+class SessionEdit(Message):
+    """A screen's request that the App change the open session and save it.
+
+    `then` is called once the save is done (or failed), unless `asker` (the screen that
+    asked) has left the screen stack by then.
+    """
+
+    def __init__(self, asker: Screen[Any], then: SavedReply | None = None) -> None:
+        super().__init__()
+        self.asker = asker
+        self.then = then
+
+
+class GameFinished(SessionEdit):
+    """A game ended: the App numbers it, adds it and saves. It is kept even if the save
+    fails (the error is shown and the quit's save writes it): a game cannot be played again."""
+
+    def __init__(
+        self, asker: Screen[Any], episode: LiveEpisode, then: SavedReply | None = None
+    ) -> None:
+        super().__init__(asker, then)
+        self.episode = episode
+        """The finished episode (it takes no more moves)."""
+
+
+class RoundChanged(SessionEdit):
+    """Fields of a round changed (seen, rated, the choice): kept even if the save fails."""
+
+    def __init__(
+        self, asker: Screen[Any], index: int, then: SavedReply | None = None, **fields: Any
+    ) -> None:
+        super().__init__(asker, then)
+        self.index = index
+        self.fields = fields
+
+
+class GameExclusionChanged(SessionEdit):
+    """Leave a game out of learning, or take that back: changed only once it is saved."""
+
+    def __init__(
+        self,
+        asker: Screen[Any],
+        demonstration_id: str,
+        excluded: bool,
+        then: SavedReply | None = None,
+    ) -> None:
+        super().__init__(asker, then)
+        self.demonstration_id = demonstration_id
+        self.excluded = excluded
+
+
+class InterviewAnswered(SessionEdit):
+    """The closing interview's answers: stored only once they are saved (else the screen
+    stays, with the answers still typed)."""
+
+    def __init__(
+        self, asker: Screen[Any], interview: Interview, then: SavedReply | None = None
+    ) -> None:
+        super().__init__(asker, then)
+        self.interview = interview
+
+
+class SessionWriter:
+    """The App's part that applies a `SessionEdit`, saves it off the event loop, replies."""
+
+    def __init__(self, app: WumpusApp) -> None:
+        self._app = app
+
+    async def apply(self, edit: SessionEdit) -> None:
+        """Carry out `edit` on the open session (nothing when none is open), then reply."""
+        session = self._app.session
+        if session is None:
+            return
+        if isinstance(edit, GameFinished):
+            error = await self._keep_then_save(self._with_game(session, edit.episode))
+        elif isinstance(edit, RoundChanged):
+            changed = session.with_round_changes(edit.index, **edit.fields)
+            error = await self._keep_then_save(changed)
+        elif isinstance(edit, GameExclusionChanged):
+            changed = session.with_excluded(edit.demonstration_id, edit.excluded)
+            error = await self.save(changed)
+        elif isinstance(edit, InterviewAnswered):
+            error = await self.save(session.changed(interview=edit.interview))
+        else:
+            raise TypeError(f"unknown session edit {type(edit).__name__}")
+        if edit.then is not None and edit.asker in self._app.screen_stack:
+            edit.then(error)
+
+    def _with_game(self, session: Session, episode: LiveEpisode) -> Session:
+        """The session with the finished game added under the next id, in the current round."""
+        from engine.session import session_status
+
+        demo_id = session.next_demonstration_id()
+        round_index = session_status(session).round
+        return session.with_demonstration(
+            episode.to_demonstration(demo_id, round_index, self._app.clock)
+        )
+
+    async def _keep_then_save(self, session: Session) -> str | None:
+        """Make `session` the open one at once, then save it (a failure keeps it in memory)."""
+        self._app.replace_session(session)
+        return await self.save()
+
+    async def save(self, session: Session | None = None) -> str | None:
+        """Save `session` (default: the open one) in a thread; the failure in words (also
+        shown in a dialog), or None once it is on disk and the open one."""
+        from engine.session import SessionError
+
+        current = self._app.current
+        if current is None:
+            return "no session is open"
+        try:
+            await asyncio.to_thread(current.save, session)
+        except (SessionError, OSError) as error:
+            self._app.show_error("Your work could not be saved", str(error))
+            return str(error)
+        return None
