@@ -104,6 +104,7 @@ async def training_stall(
         while type(app.screen).__name__ != "ResultsScreen" and time.perf_counter() - start < 60:
             await asyncio.sleep(0.02)
         await pilot.pause()
+        app.close_session()  # its lock is released for the next measurement of this folder
     return max(lateness, default=0.0), statistics.fmean(lateness or [0.0]), seconds
 
 
