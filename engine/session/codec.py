@@ -75,8 +75,10 @@ def decode_session(data: bytes, path: Path | str | None = None) -> Session:
 def encode_session(session: Session, path: Path | str | None = None) -> bytes:
     """The bytes to write for `session`: secrets redacted, and checked to load back.
 
-    Sessions are mutable, so in-place list edits skip pydantic's checks; decoding the bytes
-    again here means an invalid session is refused before it can replace a good file.
+    Sessions are frozen, but freezing covers attributes, not the lists they hold: a list
+    changed in place (or a `model_copy(update=...)`, which skips validation) is never
+    checked. Loading the bytes back refuses such a session before it can replace a good
+    file. The app's writer saves in a thread, so this check never stalls the screen.
     """
     data = redact_secrets(session.to_json_bytes())
     if len(data) > MAX_SESSION_FILE_BYTES:  # issue 12: never write what would not be read
