@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import asyncio
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from textual.message import Message
 
@@ -32,18 +32,28 @@ class SessionEdit(Message):
     """A screen's request that the App change the open session and save it.
 
     `then` is called once the save is done (or failed), unless `asker` (the screen that
-    asked) has left the screen stack by then.
+    asked) has left the screen stack by then. `kept_unsaved`: the change stays in the open
+    session even if the save fails (the error is shown and the next save writes it), for
+    what cannot be done again; otherwise a failed save changes nothing.
     """
+
+    kept_unsaved: ClassVar[bool] = False
 
     def __init__(self, asker: Screen[Any], then: SavedReply | None = None) -> None:
         super().__init__()
         self.asker = asker
         self.then = then
 
+    def applied_to(self, session: Session, clock: Callable[[], str]) -> Session:
+        """The session with this change made (a new value: sessions are frozen)."""
+        raise NotImplementedError
+
 
 class GameFinished(SessionEdit):
-    """A game ended: the App numbers it, adds it and saves. It is kept even if the save
-    fails (the error is shown and the quit's save writes it): a game cannot be played again."""
+    """A game ended: numbered, added to the round being played, saved; kept unsaved (a game
+    cannot be played again)."""
+
+    kept_unsaved = True
 
     def __init__(
         self, asker: Screen[Any], episode: LiveEpisode, then: SavedReply | None = None
@@ -52,9 +62,21 @@ class GameFinished(SessionEdit):
         self.episode = episode
         """The finished episode (it takes no more moves)."""
 
+    def applied_to(self, session: Session, clock: Callable[[], str]) -> Session:
+        """The session with the game under the next id, in the current round."""
+        from engine.session import session_status
+
+        demo_id = session.next_demonstration_id()
+        round_index = session_status(session).round
+        return session.with_demonstration(
+            self.episode.to_demonstration(demo_id, round_index, clock)
+        )
+
 
 class RoundChanged(SessionEdit):
-    """Fields of a round changed (seen, rated, the choice): kept even if the save fails."""
+    """Fields of a round changed (seen, rated, the choice): kept unsaved."""
+
+    kept_unsaved = True
 
     def __init__(
         self, asker: Screen[Any], index: int, then: SavedReply | None = None, **fields: Any
@@ -62,6 +84,10 @@ class RoundChanged(SessionEdit):
         super().__init__(asker, then)
         self.index = index
         self.fields = fields
+
+    def applied_to(self, session: Session, clock: Callable[[], str]) -> Session:
+        """The session with the round's fields replaced."""
+        return session.with_round_changes(self.index, **self.fields)
 
 
 class GameExclusionChanged(SessionEdit):
@@ -78,6 +104,10 @@ class GameExclusionChanged(SessionEdit):
         self.demonstration_id = demonstration_id
         self.excluded = excluded
 
+    def applied_to(self, session: Session, clock: Callable[[], str]) -> Session:
+        """The session with the game marked (or no longer marked) as left out."""
+        return session.with_excluded(self.demonstration_id, self.excluded)
+
 
 class InterviewAnswered(SessionEdit):
     """The closing interview's answers: stored only once they are saved (else the screen
@@ -88,6 +118,10 @@ class InterviewAnswered(SessionEdit):
     ) -> None:
         super().__init__(asker, then)
         self.interview = interview
+
+    def applied_to(self, session: Session, clock: Callable[[], str]) -> Session:
+        """The session with the answers."""
+        return session.changed(interview=self.interview)
 
 
 class SessionWriter:
@@ -101,35 +135,14 @@ class SessionWriter:
         session = self._app.session
         if session is None:
             return
-        if isinstance(edit, GameFinished):
-            error = await self._keep_then_save(self._with_game(session, edit.episode))
-        elif isinstance(edit, RoundChanged):
-            changed = session.with_round_changes(edit.index, **edit.fields)
-            error = await self._keep_then_save(changed)
-        elif isinstance(edit, GameExclusionChanged):
-            changed = session.with_excluded(edit.demonstration_id, edit.excluded)
-            error = await self.save(changed)
-        elif isinstance(edit, InterviewAnswered):
-            error = await self.save(session.changed(interview=edit.interview))
+        changed = edit.applied_to(session, self._app.clock)
+        if edit.kept_unsaved:
+            self._app.replace_session(changed)
+            error = await self.save()
         else:
-            raise TypeError(f"unknown session edit {type(edit).__name__}")
+            error = await self.save(changed)
         if edit.then is not None and edit.asker in self._app.screen_stack:
             edit.then(error)
-
-    def _with_game(self, session: Session, episode: LiveEpisode) -> Session:
-        """The session with the finished game added under the next id, in the current round."""
-        from engine.session import session_status
-
-        demo_id = session.next_demonstration_id()
-        round_index = session_status(session).round
-        return session.with_demonstration(
-            episode.to_demonstration(demo_id, round_index, self._app.clock)
-        )
-
-    async def _keep_then_save(self, session: Session) -> str | None:
-        """Make `session` the open one at once, then save it (a failure keeps it in memory)."""
-        self._app.replace_session(session)
-        return await self.save()
 
     async def save(self, session: Session | None = None) -> str | None:
         """Save `session` (default: the open one) in a thread; the failure in words (also

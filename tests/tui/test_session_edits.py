@@ -121,6 +121,31 @@ async def test_a_game_the_disk_cannot_hold_is_kept_and_said_so(sessions_dir: Pat
     assert len(_on_disk(sessions_dir).demonstrations) == 1
 
 
+async def test_leaving_a_game_out_the_disk_cannot_hold_changes_nothing(
+    sessions_dir: Path,
+) -> None:
+    """Unlike a game, an exclusion can simply be asked again: a failed save leaves the game
+    counted, in memory and on disk, and the footer still offers x."""
+    saved_session(sessions_dir)
+    disk = FullDisk()
+    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        await play_one(pilot, app)
+        disk.full = True
+        await pilot.press("x")
+        await wait_until(pilot, lambda: isinstance(app.screen, ErrorScreen))
+        await pilot.press("escape")
+        screen = app.screen
+        assert isinstance(screen, DemonstrationScreen) and not screen.saving
+        assert [d.excluded for d in app.session.demonstrations] == [False]
+        assert "Left out" not in str(screen.query_one("#demo-last").render())
+        disk.full = False
+        await pilot.press("x")  # asked again, with space back
+        assert [d.excluded for d in app.session.demonstrations] == [True]
+    assert [d.excluded for d in _on_disk(sessions_dir).demonstrations] == [True]
+
+
 async def test_a_reply_to_a_screen_that_has_left_is_not_delivered(sessions_dir: Path) -> None:
     session = saved_session(sessions_dir)
     app = build_app(sessions_dir)
