@@ -15,7 +15,7 @@ import signal
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from textual import events
+from textual import events, on
 from textual.app import App
 from textual.binding import Binding, BindingType
 from textual.screen import Screen
@@ -24,14 +24,14 @@ from textual.worker import Worker, WorkerState
 from wumpus_tui.exits import Exits
 from wumpus_tui.round_worker import RoundWorker, warm_up
 from wumpus_tui.screens import ListsSessions
-from wumpus_tui.session_edits import SessionWriter
+from wumpus_tui.session_edits import SessionEdit, SessionWriter
 from wumpus_tui.theme import DEFAULT_THEME, HIGH_CONTRAST, HIGH_CONTRAST_THEME, UISettings
 from wumpus_tui.workspace import Workspace
 
 if TYPE_CHECKING:
     from engine.session import OpenSession, Session, SessionStore
     from engine.stages import RoundProgress
-    from wumpus_tui import messages, session_edits
+    from wumpus_tui import messages
     from wumpus_tui.factory import AppOptions
     from wumpus_tui.pipeline import RoundRunner
 
@@ -238,48 +238,16 @@ class WumpusApp(App[int]):
         """Make `session` the open one without saving it (the next save writes it)."""
         self.workspace.replace(session)
 
-    def try_save(self, session: Session | None = None) -> str | None:
-        """Save `session` (default: the open one); the failure in words, or None once saved.
-
-        A failed save leaves the open session as it was.
-        """
-        if self.current is None:
-            return None
-        from engine.session import SessionError
-
-        try:
-            self.workspace.save(session)
-        except (SessionError, OSError) as error:
-            return str(error)
-        return None
-
-    def save(self, session: Session | None = None) -> bool:
-        """Save `session` (default: the open one); a failure is shown and reported as False."""
-        error = self.try_save(session)
-        if error is not None:
-            self.show_error("Your work could not be saved", error)
-        return error is None
-
     def close_session(self) -> None:
         """Release the open session's lock; a running round is no longer listened to first."""
         self.rounds.close()
         self.workspace.close()
 
-    async def on_game_finished(self, message: session_edits.GameFinished) -> None:
-        """A game ended: add it and save it (the one writer), then tell the screen."""
-        await self.writer.apply(message)
-
-    async def on_round_changed(self, message: session_edits.RoundChanged) -> None:
-        """A round was seen or rated: change it and save it, then tell the screen."""
-        await self.writer.apply(message)
-
-    async def on_game_exclusion_changed(self, message: session_edits.GameExclusionChanged) -> None:
-        """A game left out of learning (or taken back): saved, then the screen is told."""
-        await self.writer.apply(message)
-
-    async def on_interview_answered(self, message: session_edits.InterviewAnswered) -> None:
-        """The closing interview's answers: saved, then the screen is told."""
-        await self.writer.apply(message)
+    @on(SessionEdit)
+    async def apply_session_edit(self, edit: SessionEdit) -> None:
+        """A screen posted what the user did: change the session and save it (the one
+        writer), then tell the screen. One edit at a time: the keys after it wait."""
+        await self.writer.apply(edit)
 
     # -- the round ---------------------------------------------------------------------------
 
@@ -342,9 +310,13 @@ class WumpusApp(App[int]):
 
     # -- actions -----------------------------------------------------------------------------
 
-    async def action_quit(self) -> None:
-        """Save and quit (q and ctrl+q); if the save fails, ask before quitting without it."""
-        await self.exits.quit()
+    def action_quit(self) -> None:
+        """Save and quit (q and ctrl+q); if the save fails, ask before quitting without it.
+
+        Queued behind the App's messages: an edit a key just posted (the interview's last
+        Enter, then ctrl+q at once) is saved first, and the quit never saves over it.
+        """
+        self.call_later(self.exits.quit)
 
     def _on_hangup(self) -> None:
         """SIGHUP (the SSH connection dropped): save and leave, on the event loop."""

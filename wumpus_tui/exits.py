@@ -12,7 +12,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from wumpus_tui.error_log import log_failure
-from wumpus_tui.screens import FollowsRound, HoldsTypedWork
+from wumpus_tui.screens import FollowsRound, HoldsTypedInterview
 
 if TYPE_CHECKING:
     from wumpus_tui.app import WumpusApp
@@ -44,11 +44,11 @@ class Exits:
         await app.stop_round()
         for screen in app.screen_stack:  # typed answers (the interview) join the session
             session = app.session
-            if isinstance(screen, HoldsTypedWork) and session is not None:
+            if isinstance(screen, HoldsTypedInterview) and session is not None:
                 typed = screen.typed_interview(session)
                 if typed is not None:
                     app.replace_session(session.changed(interview=typed))
-        return app.try_save()
+        return await app.writer.save()
 
     async def quit(self) -> None:
         """Save and quit (q and ctrl+q); if the save fails, ask before quitting without it."""

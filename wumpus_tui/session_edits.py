@@ -3,10 +3,13 @@
 Why (issue 15): the App is the session's one writer. Screens never change the session; they
 post what the user did (a game finished, a round seen or rated, a game left out, the
 interview answered) and the App applies it, saves it in a thread (a 16x16 session is 800 KB,
-80 ms to encode and write: too long for the event loop) and then calls the screen back with
-the outcome. Messages up, calls down: the App handles one message at a time, so the next key
-(queued behind the edit on the App) reaches a screen that already shows the saved game, and a
-quit never overlaps a save.
+tens of ms to encode and write: too long for the event loop) and then calls the screen back
+with the outcome. Messages up, calls down.
+
+Order: the App handles one message at a time, so keys that reach it after an edit wait for
+its save; a key already on its way is read against the session as it was, and the screens
+drop those (`saving`), as they drop moves typed ahead of a finished board. A quit queues
+behind the edits already posted (`Exits`), so it never saves over an answer being stored.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ if TYPE_CHECKING:
     from textual.screen import Screen
 
     from engine.session import Interview, Session
+    from engine.stages import Stage
     from wumpus_tui.app import WumpusApp
     from wumpus_tui.episode import LiveEpisode
 
@@ -74,20 +78,31 @@ class GameFinished(SessionEdit):
 
 
 class RoundChanged(SessionEdit):
-    """Fields of a round changed (seen, rated, the choice): kept unsaved."""
+    """A round was seen or rated: `stages` join its `stages_done` (once each) and `fields`
+    replace its own; kept unsaved. The stages are added to the round as it stands when the
+    App applies the edit, so two edits posted from one view never undo each other."""
 
     kept_unsaved = True
 
     def __init__(
-        self, asker: Screen[Any], index: int, then: SavedReply | None = None, **fields: Any
+        self,
+        asker: Screen[Any],
+        index: int,
+        *,
+        stages: tuple[Stage, ...] = (),
+        then: SavedReply | None = None,
+        **fields: Any,
     ) -> None:
         super().__init__(asker, then)
         self.index = index
+        self.stages = stages
         self.fields = fields
 
     def applied_to(self, session: Session, clock: Callable[[], str]) -> Session:
-        """The session with the round's fields replaced."""
-        return session.with_round_changes(self.index, **self.fields)
+        """The session with the round's stages added and its fields replaced."""
+        done = list(session.rounds[self.index].stages_done)
+        done += [stage for stage in self.stages if stage not in done]
+        return session.with_round_changes(self.index, stages_done=done, **self.fields)
 
 
 class GameExclusionChanged(SessionEdit):
@@ -131,30 +146,37 @@ class SessionWriter:
         self._app = app
 
     async def apply(self, edit: SessionEdit) -> None:
-        """Carry out `edit` on the open session (nothing when none is open), then reply."""
-        session = self._app.session
-        if session is None:
+        """Carry out `edit` on the open session, then reply; a failed save is shown after
+        the reply (which may change screens, and would otherwise close the dialog).
+
+        An edit whose screen has left the stack is dropped: a session's screens leave with
+        it, so the session open now may not be the one the edit was meant for.
+        """
+        app = self._app
+        session = app.session
+        if session is None or edit.asker not in app.screen_stack:
             return
-        changed = edit.applied_to(session, self._app.clock)
+        changed = edit.applied_to(session, app.clock)
         if edit.kept_unsaved:
-            self._app.replace_session(changed)
+            app.replace_session(changed)
             error = await self.save()
         else:
             error = await self.save(changed)
-        if edit.then is not None and edit.asker in self._app.screen_stack:
+        if edit.then is not None:
             edit.then(error)
+        if error is not None:
+            app.show_error("Your work could not be saved", error)
 
     async def save(self, session: Session | None = None) -> str | None:
-        """Save `session` (default: the open one) in a thread; the failure in words (also
-        shown in a dialog), or None once it is on disk and the open one."""
+        """Save `session` (default: the open one) in a thread; None once it is on disk and
+        the open one, else the failure in words (the open session is then as it was)."""
         from engine.session import SessionError
 
         current = self._app.current
         if current is None:
-            return "no session is open"
+            return None  # nothing is open, so nothing is left unsaved
         try:
             await asyncio.to_thread(current.save, session)
         except (SessionError, OSError) as error:
-            self._app.show_error("Your work could not be saved", str(error))
             return str(error)
         return None

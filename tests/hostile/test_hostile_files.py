@@ -54,7 +54,10 @@ async def test_two_files_with_one_id_are_both_listed_and_each_opens(tmp_path: Pa
             await pilot.press("enter")
             await pilot.pause()
             assert app.current is not None and app.current.path == expected
-            assert app.save(app.session.changed(name=f"edited via {expected.name}"))
+            assert (
+                await app.writer.save(app.session.changed(name=f"edited via {expected.name}"))
+                is None
+            )
         assert json.loads(expected.read_text())["name"] == f"edited via {expected.name}"
     result = run_cli("sessions", "--sessions-dir", str(folder))
     assert result.returncode == 0 and backup.stem in result.stdout, result.stderr

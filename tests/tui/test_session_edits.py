@@ -12,12 +12,14 @@ from typing import Any
 from textual import events
 
 from engine.session import SessionStore, Storage
+from engine.stages import Stage
 from tests.tui.conftest import PATH_KEYS, build_app, play_one, saved_session, wait_until
-from tests.tui.fakes import FullDisk
-from wumpus_tui.episode import LiveEpisode
+from tests.tui.fakes import FullDisk, fake_round_runner
 from wumpus_tui.screens.demonstration import DemonstrationScreen
 from wumpus_tui.screens.error import ErrorScreen
-from wumpus_tui.session_edits import GameFinished
+from wumpus_tui.screens.games import GamesScreen
+from wumpus_tui.screens.results import ResultsScreen
+from wumpus_tui.session_edits import GameExclusionChanged, RoundChanged
 
 
 class SlowDisk(Storage):
@@ -84,7 +86,11 @@ async def test_a_key_typed_while_the_rounds_last_game_is_saved_waits_for_the_sav
 
     saved_session(sessions_dir, demonstrations=14)
     disk = SlowDisk(0.3)
-    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    app = build_app(
+        sessions_dir,
+        store=SessionStore(sessions_dir, storage=disk),
+        round_runner=fake_round_runner(gate=threading.Event()),  # the round saves nothing
+    )
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
         screen = app.screen
@@ -95,9 +101,10 @@ async def test_a_key_typed_while_the_rounds_last_game_is_saved_waits_for_the_sav
         await wait_until(pilot, lambda: screen.saving)
         _burst(app, ["space"])  # during the 0.3 s write
         await wait_until(pilot, lambda: isinstance(app.screen, TrainingScreen))
-        assert len(disk.writers) >= 1
-        assert len(app.session.demonstrations) == 15
-    assert len(_on_disk(sessions_dir).demonstrations) == 15
+        seen = time.monotonic()
+        (_, first_write_ended), *_ = disk.spans
+        assert first_write_ended <= seen  # Space was taken after the game was on disk
+        assert len(SessionStore(sessions_dir).load(app.current.path).demonstrations) == 15
 
 
 async def test_a_game_the_disk_cannot_hold_is_kept_and_said_so(sessions_dir: Path) -> None:
@@ -140,33 +147,103 @@ async def test_leaving_a_game_out_the_disk_cannot_hold_changes_nothing(
         assert isinstance(screen, DemonstrationScreen) and not screen.saving
         assert [d.excluded for d in app.session.demonstrations] == [False]
         assert "Left out" not in str(screen.query_one("#demo-last").render())
+        offered = {a.binding.description: k for k, a in screen.active_bindings.items()}
+        assert offered.get("Leave out") == "x"
         disk.full = False
         await pilot.press("x")  # asked again, with space back
         assert [d.excluded for d in app.session.demonstrations] == [True]
     assert [d.excluded for d in _on_disk(sessions_dir).demonstrations] == [True]
 
 
-async def test_a_reply_to_a_screen_that_has_left_is_not_delivered(sessions_dir: Path) -> None:
-    session = saved_session(sessions_dir)
+async def test_an_edit_from_a_screen_that_has_left_is_dropped(sessions_dir: Path) -> None:
+    """The games list posts a change and is closed before the App takes it: the change is
+    not made (the session open then may be another one) and nobody is called back."""
+    saved_session(sessions_dir, demonstrations=3)
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter", "space", "down", "down")  # a game begun, then: the list
+        app.push_screen(GamesScreen())
+        await pilot.pause()
+        games = app.screen
+        assert isinstance(games, GamesScreen)
+        replies: list[str | None] = []
+        app.post_message(GameExclusionChanged(games, "d000", True, then=replies.append))
+        app.pop_screen()  # before the App has handled the edit
+        await pilot.pause()
+        assert replies == []
+        assert not app.session.demonstration("d000").excluded
+    assert not _on_disk(sessions_dir).demonstration("d000").excluded
+
+
+async def test_a_rating_the_disk_cannot_hold_is_kept_and_its_error_stays_on_screen(
+    sessions_dir: Path,
+) -> None:
+    """The rating moves the session on (the corrective games) and the dialog that says the
+    save failed is shown over that next screen, not closed by it."""
+    saved_session(sessions_dir, rounds=1, reviewed=True)
+    disk = FullDisk()
+    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")
+        assert isinstance(app.screen, ResultsScreen)
+        disk.full = True
+        await pilot.press("c", "5")
+        await wait_until(pilot, lambda: isinstance(app.screen, ErrorScreen))
+        assert isinstance(app.screen_stack[-2], DemonstrationScreen)
+        assert app.session.rounds[0].rating == 5  # kept in memory
+        assert _on_disk(sessions_dir).rounds[0].rating is None
+        disk.full = False
+        await pilot.press("escape", "q")
+    assert _on_disk(sessions_dir).rounds[0].rating == 5
+
+
+async def test_rounds_stages_are_added_to_the_round_as_it_stands(sessions_dir: Path) -> None:
+    """Two edits built from one view of the round (seen, then rated) keep both stages."""
+    saved_session(sessions_dir, rounds=1)
     app = build_app(sessions_dir)
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
-        gone = DemonstrationScreen()  # never on the stack, like a screen already closed
-        episode = LiveEpisode.start(session.world.to_config(), 0)
-        for action in (1, 1, 2, 1, 2, 2):  # down, down, right, down, right, right
-            if episode.move(action):
-                break
-        assert episode.outcome is not None
-        replies: list[str | None] = []
-        await app.writer.apply(GameFinished(gone, episode, then=replies.append))
-        assert replies == []  # not called back
-        assert len(app.session.demonstrations) == 1  # the game itself is kept and saved
-    assert len(_on_disk(sessions_dir).demonstrations) == 1
+        results = app.screen
+        assert isinstance(results, ResultsScreen)
+        await pilot.pause()
+        app.post_message(RoundChanged(results, 0, stages=(Stage.REVIEW,)))
+        app.post_message(RoundChanged(results, 0, stages=(Stage.RATE,), rating=4))
+        await pilot.pause()
+        record = app.session.rounds[0]
+        assert record.stages_done[-2:] == [Stage.REVIEW, Stage.RATE] and record.rating == 4
+        assert record.stages_done.count(Stage.REVIEW) == 1
+
+
+async def test_the_last_answer_then_ctrl_q_at_once_saves_the_interview_as_finished(
+    sessions_dir: Path,
+) -> None:
+    """Enter on the last question and ctrl+q in one burst (a laggy SSH link): the quit
+    waits for the answers to be stored, so the session is finished, not resumed into the
+    questions; a second Enter in the burst stores them once."""
+    from wumpus_tui.screens.interview import InterviewScreen
+
+    saved_session(sessions_dir, rounds=1, reviewed=True)
+    disk = SlowDisk(0.0)
+    app = build_app(sessions_dir, store=SessionStore(sessions_dir, storage=disk))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter", "f", "6")
+        assert isinstance(app.screen, InterviewScreen)
+        for _ in range(5):
+            await pilot.press("enter")
+        await pilot.press(*"yes")
+        writes = len(disk.writers)
+        _burst(app, ["enter", "enter", "ctrl+q"])
+        await wait_until(pilot, lambda: not app.is_running)
+    interview = _on_disk(sessions_dir).interview
+    assert interview.completed_at is not None
+    assert interview.answers == {"improve": "yes"}
+    assert len(disk.writers) - writes == 2  # the answers once, then the quit's save
 
 
 SESSION_WRITES = {
     "replace_session",
-    "try_save",
+    "writer",
+    "workspace",
     "with_demonstration",
     "with_round",
     "with_round_changes",
@@ -174,7 +251,7 @@ SESSION_WRITES = {
     "changed",
     "model_copy",
 }
-"""What changes or saves a session: the App's writer calls these, a screen never does."""
+"""What changes or saves a session: the App and its writer use these, a screen never does."""
 
 
 def test_screens_and_widgets_never_change_or_save_the_session() -> None:
@@ -188,7 +265,7 @@ def test_screens_and_widgets_never_change_or_save_the_session() -> None:
                 found.append(f"{path.name}:{node.lineno} .{node.attr}")
             if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
                 receiver = ast.unparse(node.func.value)
-                if node.func.attr == "save" and receiver in ("self.wumpus", "app", "self.app"):
+                if node.func.attr == "save" and not receiver.endswith("settings"):
                     found.append(f"{path.name}:{node.lineno} {receiver}.save")
             if isinstance(node, ast.Assign | ast.AugAssign):
                 targets = node.targets if isinstance(node, ast.Assign) else [node.target]

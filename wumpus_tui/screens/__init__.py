@@ -31,8 +31,8 @@ class FollowsRound(Protocol):
 
 
 @runtime_checkable
-class HoldsTypedWork(Protocol):
-    """A screen holding typed work not yet in the session (the interview's answers)."""
+class HoldsTypedInterview(Protocol):
+    """A screen holding interview answers typed but not yet in the session."""
 
     def typed_interview(self, session: Session) -> Interview | None:
         """The interview as typed on the screen, unsaved (the App takes it in before a

@@ -67,7 +67,9 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.game_over = False
         self.round_complete = False
         self.saving = False
-        """The App is saving the finished game or its exclusion: Space, x and g wait."""
+        """The App has not yet saved the finished game or its exclusion: Space, x and g
+        typed before it answers are dropped (read against the session without the change),
+        as moves typed ahead of a finished board are."""
         self.last_demo_id: str | None = None
         """The game that just ended (the one `x` leaves out), while its board is shown."""
         self.episode = self._new_episode()
@@ -217,7 +219,7 @@ class DemonstrationScreen(WumpusScreen[None]):
             grid.state = self.episode.state
             self._show_counts(steps_only=True)
             return
-        # The App numbers, adds and saves the game; until it answers, Space, x and g wait.
+        # The App numbers, adds and saves the game; until it answers, Space, x and g do nothing.
         self.game_over = self.saving = True
         grid.state = self.episode.state
         self.query_one("#demo-last", Static).update("Last game: saving…")
@@ -312,7 +314,7 @@ class DemonstrationScreen(WumpusScreen[None]):
 
     async def action_quit_game(self) -> None:
         """q: save and quit; during a game, only after asking."""
-        self._ask_then(lambda: self.wumpus.call_later(self.wumpus.action_quit), "Quit now?", "Quit")
+        self._ask_then(self.wumpus.action_quit, "Quit now?", "Quit")
 
     def _ask_then(
         self, then: Callable[[], object], title: str, yes: str, *, always: bool = False

@@ -37,7 +37,8 @@ class GamesScreen(WumpusScreen[None]):
     def __init__(self) -> None:
         super().__init__()
         self.saving = False
-        """The App is saving a change: the next x waits for it."""
+        """The App has not yet saved the last change: an x typed before it answers is
+        dropped (it would be read against the list as it was)."""
 
     def compose(self) -> ComposeResult:
         """Heading, what leaving out does, the list, and the last change in words."""
@@ -83,7 +84,7 @@ class GamesScreen(WumpusScreen[None]):
             return
         demo = self.session.demonstration(option.id)
         if self.saving:
-            return  # a change is being saved: a press read against the old list would undo it
+            return  # read against the list as it was, it would ask for the same change again
         self.saving = True
 
         def saved(error: str | None) -> None:

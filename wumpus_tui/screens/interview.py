@@ -34,6 +34,11 @@ class InterviewScreen(WumpusScreen[None]):
         Binding("enter", "next_question", "Next question", show=False, priority=True),
     ]
 
+    def __init__(self) -> None:
+        super().__init__()
+        self.submitting = False
+        """The answers were handed to the App and are being saved: another Enter does nothing."""
+
     def compose(self) -> ComposeResult:
         """The questions, each with its answer field."""
         yield Static("A few closing questions", classes="heading")
@@ -107,14 +112,18 @@ class InterviewScreen(WumpusScreen[None]):
 
     def action_save_answers(self) -> None:
         """Store the answers in the session, save, and show the final results."""
+        if self.submitting:
+            return  # a second Enter (or ctrl+s) while the first is being saved
+        self.submitting = True
         app = self.wumpus
         interview = Interview(answers=self.answers(), completed_at=app.clock())
         app.post_message(InterviewAnswered(self, interview, then=self._answers_saved))
 
     def _answers_saved(self, error: str | None) -> None:
         """Saved: the final results and a thank-you; a failure stays here, answers kept."""
+        self.submitting = False
         if error is not None:
-            return  # the error is on screen
+            return  # the error is shown
         app = self.wumpus
         app.show_phase()
         # A message that stays until read (issue 13): a toast may go by unseen, and the

@@ -174,8 +174,7 @@ class ResultsScreen(WumpusScreen[None]):
         self.query_one("#explanation-box").focus()
         record = self.record
         if not self.finished and Stage.REVIEW not in record.stages_done:
-            stages = [*record.stages_done, Stage.REVIEW]
-            self.wumpus.post_message(RoundChanged(self, self.round_index, stages_done=stages))
+            self.wumpus.post_message(RoundChanged(self, self.round_index, stages=(Stage.REVIEW,)))
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Correct and finish while the session goes on; home once it is finished."""
@@ -199,20 +198,16 @@ class ResultsScreen(WumpusScreen[None]):
         def rated(rating: int | None) -> None:
             if rating is None:
                 return  # Escape: nothing changes
-            record = self.record
-            stages = [*record.stages_done]
-            if Stage.RATE not in stages:
-                stages.append(Stage.RATE)
             # The next screen follows once the rating is in the session (kept even if the
-            # save failed: the error is shown, and the next save writes it).
+            # save failed: the error is shown over it, and the next save writes it).
             self.wumpus.post_message(
                 RoundChanged(
                     self,
                     self.round_index,
+                    stages=(Stage.RATE,),
                     then=lambda error: self.wumpus.show_phase(),
                     rating=rating,
                     choice=choice,
-                    stages_done=stages,
                 )
             )
 
