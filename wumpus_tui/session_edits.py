@@ -35,10 +35,11 @@ SavedReply = Callable[[str | None], object]
 class SessionEdit(Message):
     """A screen's request that the App change the open session and save it.
 
-    `then` is called once the save is done (or failed), unless `asker` (the screen that
-    asked) has left the screen stack by then. `kept_unsaved`: the change stays in the open
-    session even if the save fails (the error is shown and the next save writes it), for
-    what cannot be done again; otherwise a failed save changes nothing.
+    `then` is called once the save is done (or failed). An edit whose `asker` (the screen
+    that posted it) has left the screen stack before the App takes it is dropped, reply and
+    all. `kept_unsaved`: the change stays in the open session even if the save fails (the
+    error is shown and the next save writes it), for what cannot be done again; otherwise a
+    failed save changes nothing.
     """
 
     kept_unsaved: ClassVar[bool] = False

@@ -285,13 +285,12 @@ class DemonstrationScreen(WumpusScreen[None]):
     def _exclusion_saved(self, error: str | None) -> None:
         """Saved: show what the round now needs (a failure changed nothing, and is shown)."""
         self.saving = False
-        if error is not None:
-            return
-        after = session_status(self.session)
-        self.round_complete = after.phase not in ("demonstrating", "correcting")
-        self._show_counts()
-        self._show_last()
-        self.refresh_bindings()
+        if error is None:
+            after = session_status(self.session)
+            self.round_complete = after.phase not in ("demonstrating", "correcting")
+            self._show_counts()
+            self._show_last()
+        self.refresh_bindings()  # the keys held back while saving are offered again
 
     def action_exclude(self) -> None:
         """x after a game: the agent does not learn from it (it stays in the file, marked)."""
