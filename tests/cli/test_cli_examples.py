@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from float_tolerance import float_differences
+
 from engine.session import SessionStore
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "sessions"
@@ -62,7 +64,11 @@ def test_the_examples_are_what_the_code_makes_today() -> None:
         raw = json.loads((EXAMPLES / f"{session.id}.json").read_bytes())
         fresh = json.loads(session.to_json_bytes())
         assert raw["schema_version"] == fresh["schema_version"]
-        assert _without_timings(raw) == _without_timings(fresh), (
-            f"sessions/{session.id}.json is stale: run python sessions/make_examples.py"
+        # Exact where exact by construction (ids, games, policies, text), floats to 1e-9
+        # relative: losses and rewards differ in the last bit between CPUs and builds.
+        differences = float_differences(_without_timings(raw), _without_timings(fresh))
+        assert not differences, (
+            f"sessions/{session.id}.json is stale: run python sessions/make_examples.py; "
+            f"first differences: {differences[:5]}"
         )
     assert all(s.loop.learner == "people" for s in made)

@@ -4,6 +4,7 @@ it, and a failed save says so without losing the game."""
 
 from __future__ import annotations
 
+import asyncio
 import threading
 import time
 from pathlib import Path
@@ -25,8 +26,14 @@ from wumpus_tui.session_edits import GameExclusionChanged, RoundChanged
 class SlowDisk(Storage):
     """Storage whose writes take `seconds` and note the thread that made them."""
 
-    def __init__(self, seconds: float) -> None:
+    def __init__(self, seconds: float, gate: threading.Event | None = None) -> None:
         self.seconds = seconds
+        self.gate = gate
+        """When given, a write waits for it (up to 10 s) instead of `seconds`: a test that
+        must act during a write holds it open for as long as it needs, on a loaded machine
+        too."""
+        self.started = threading.Event()
+        """Set when a write has begun (so the App is saving)."""
         self.writers: list[str] = []
         self.spans: list[tuple[float, float]] = []
         """When each write started and ended (monotonic seconds)."""
@@ -35,7 +42,11 @@ class SlowDisk(Storage):
         """Write after a wait, like a busy or remote disk."""
         self.writers.append(threading.current_thread().name)
         start = time.monotonic()
-        time.sleep(self.seconds)
+        self.started.set()
+        if self.gate is not None:
+            self.gate.wait(10.0)
+        else:
+            time.sleep(self.seconds)
         super().write_new(path, data)
         self.spans.append((start, time.monotonic()))
 
@@ -97,9 +108,20 @@ async def test_a_key_typed_while_the_rounds_last_game_is_saved_waits_for_the_sav
         assert isinstance(screen, DemonstrationScreen)
         await pilot.press(*PATH_KEYS[:-1])
         assert not screen.game_over, "the path ended early: this test needs its last step"
+        # Gated on events, not on time: the game's write is held open until the test lets it
+        # finish, however slow the machine. (Not `wait_until`: a pilot's pause waits for the
+        # App to be idle, that is for the save to end, so it cannot act during the write.)
+        gate = threading.Event()
+        disk.gate = gate
+        disk.started.clear()
         _burst(app, [PATH_KEYS[-1]])
-        await wait_until(pilot, lambda: screen.saving)
-        _burst(app, ["space"])  # during the 0.3 s write
+        while not disk.started.is_set():
+            await asyncio.sleep(0.01)
+        _burst(app, ["space"])  # during the write
+        await asyncio.sleep(0.2)
+        assert not isinstance(app.screen, TrainingScreen), "Space was read before the save"
+        assert not disk.spans, "the write ended before the test let it"
+        gate.set()
         await wait_until(pilot, lambda: isinstance(app.screen, TrainingScreen))
         seen = time.monotonic()
         (_, first_write_ended), *_ = disk.spans
