@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 # Shared with cli_commands.py; kept importable from here (`wumpus_tui.cli.UsageError`).
-from wumpus_tui.cli_support import UsageError, explainer_settings
+from wumpus_tui.cli_support import UsageError, add_cluster_arguments, explainer_settings
 from wumpus_tui.cli_support import package_version as _version
 
 PROG = "wumpus-tui"
@@ -170,6 +170,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="evaluate policies exactly by dynamic programming (episodes 0)",
     )
+    add_cluster_arguments(exp)
     _add_sessions_dir(exp, top=False, help=EXPERIMENT_SESSIONS_DIR_HELP)
 
     con = commands.add_parser(

@@ -17,7 +17,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
-from wumpus_tui.cli_support import UsageError, explainer_settings, package_version
+from wumpus_tui.cli_support import (
+    UsageError,
+    check_cluster_arguments,
+    explainer_settings,
+    package_version,
+)
 
 
 class StderrProgress:
@@ -114,6 +119,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     from engine.session.errors import printable
 
     _print_anything()
+    check_cluster_arguments(args)
 
     if args.exact and args.episodes is not None:
         raise UsageError("--exact evaluates every possible game exactly; drop --episodes")
@@ -133,6 +139,8 @@ def run_experiment_command(args: argparse.Namespace) -> int:
             learner=args.learner,
             failure_weight=args.failure_weight,
             recency_weight=args.recency_weight,
+            cluster=args.cluster,
+            ray_address=args.ray_address,
         )
     except SettingError as error:
         raise UsageError(f"{_flag_of(error.field, args)} {error.problem}") from None

@@ -7,6 +7,7 @@ it imports no engine up front: `--help` and `--version` must answer at once.
 
 from __future__ import annotations
 
+import argparse
 import os
 from typing import TYPE_CHECKING
 
@@ -37,3 +38,29 @@ def explainer_settings(choice: str | None) -> ExplainerSettings:
     from engine.explanation import resolve_explainer_settings
 
     return resolve_explainer_settings(choice, os.environ)
+
+
+def add_cluster_arguments(parser: argparse.ArgumentParser) -> None:
+    """`--cluster local|ray` and `--ray-address`, for every command that runs many sessions
+    (`experiment`, `study simulate`, `study power`: DESIGN §16). Parsing imports no Ray."""
+    parser.add_argument(
+        "--cluster",
+        choices=("local", "ray"),
+        default="local",
+        help="where sessions run: local (a process pool on this machine; default) or ray "
+        "(Ray tasks: a local Ray of --workers CPUs, or the cluster at --ray-address; "
+        "pip install 'wumpus-tui[cluster]')",
+    )
+    parser.add_argument(
+        "--ray-address",
+        metavar="ADDR",
+        default=None,
+        help="join a running Ray cluster (e.g. 10.0.0.5:6379; default: $RAY_ADDRESS, else a "
+        "local Ray started for the run); with --cluster ray",
+    )
+
+
+def check_cluster_arguments(args: argparse.Namespace) -> None:
+    """`--ray-address` goes with `--cluster ray` (a UsageError otherwise)."""
+    if getattr(args, "ray_address", None) and getattr(args, "cluster", "local") != "ray":
+        raise UsageError("--ray-address goes with --cluster ray")

@@ -12,12 +12,13 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, get_args
 
 from engine.errors import SettingError
 from engine.explanation.types import Backend
+from engine.loop.cluster import CLUSTERS, Cluster, JobFailed
 from engine.loop.corrective import CorrectiveDemonstrator
 from engine.loop.pipeline import RoundOptions, run_round
 from engine.loop.sampling import derive_seed
@@ -71,7 +72,9 @@ class ExperimentSettings:
     backend reads its settings from the environment in whichever process runs the session
     (API keys are never pickled) and runs serially. `exact_evaluation` evaluates by dynamic
     programming (episodes 0) instead of sampling `episodes` games. `sessions_dir` writes one
-    session file per simulated session. `workers` > 1 runs sessions in that many processes.
+    session file per simulated session. `workers` > 1 runs sessions in that many processes;
+    `cluster` "ray" runs them as Ray tasks instead (`ray_address` joins a running cluster;
+    None: `RAY_ADDRESS` or a local Ray of `workers` CPUs), with the same results.
     `sampling` is how a corrective round draws its earlier demonstrations: "uniform" (the
     paper) or "recency" (its future work: later rounds weigh more). `learner`,
     `failure_weight` and `recency_weight` choose the reward learner of DESIGN §5.
@@ -95,6 +98,8 @@ class ExperimentSettings:
     learner: Learner = "people"
     failure_weight: float = FAILURE_WEIGHT
     recency_weight: float = RECENCY_WEIGHT
+    cluster: Cluster = "local"
+    ray_address: str | None = None
 
     def __post_init__(self) -> None:
         """Reject settings that would run nothing or fail midway (why: runs are long).
@@ -120,6 +125,7 @@ class ExperimentSettings:
             ("explainer", get_args(Backend)),
             ("learner", get_args(Learner)),
             ("sampling", get_args(Sampling)),
+            ("cluster", CLUSTERS),
         ):
             value = getattr(self, name)
             if value not in allowed:
@@ -323,24 +329,60 @@ def run_experiment(
     if settings.explainer != "offline":
         workers = 1  # network-bound, rate-limited, and keys stay in this process
     results: dict[tuple[float, int], tuple[list, Session]] = {}
-    if workers <= 1:
+    if workers <= 1 and settings.cluster == "local":
         for slip, seed in jobs:
             results[(slip, seed)] = simulate_session(settings, slip, seed, progress)
     else:
-        from engine.loop.parallel import run_in_processes, warm_up
-
-        done = run_in_processes(
-            simulate_session,
-            [(settings, slip, seed) for slip, seed in jobs],
-            workers,
-            progress,
-            forward=ExperimentProgress.worth_sending,
-            warm_up=lambda: warm_up(settings.slips[0], settings.irl_settings),
-        )
-        results = dict(zip(jobs, done, strict=True))
+        results = dict(zip(jobs, _run_jobs(settings, jobs, max(workers, 1), progress), strict=True))
     rows = sorted(
         (row for rows_, _ in results.values() for row in rows_),
         key=lambda r: (r["slip"], r["seed"], r["round"]),
     )
     sessions = tuple(results[job][1] for job in jobs)
     return ExperimentResult(tuple(rows), sessions, time.perf_counter() - started)
+
+
+def _run_jobs(
+    settings: ExperimentSettings,
+    jobs: list[tuple[float, int]],
+    workers: int,
+    progress: ProgressCallback | None,
+) -> list[tuple[list[dict[str, Any]], Session]]:
+    """The sessions of `jobs` on the chosen executor (`engine.loop.cluster`).
+
+    Under the pool every worker writes its session as it goes; on Ray a task may run on
+    another machine, so tasks write nothing and the driver saves each session as it arrives.
+    """
+    from engine.loop.cluster import run_jobs
+    from engine.loop.parallel import warm_up
+
+    on_ray = settings.cluster == "ray"
+    task_settings = replace(settings, sessions_dir=None) if on_ray else settings
+    on_result = None
+    if on_ray and settings.sessions_dir is not None:
+        from engine.session import SessionStore
+        from engine.session.locked_save import LockedSaver
+
+        saver = LockedSaver(SessionStore(settings.sessions_dir))
+
+        def on_result(_index: int, result: tuple[list[dict[str, Any]], Session]) -> None:
+            saver(result[1])
+            saver.close()
+
+    try:
+        return run_jobs(
+            simulate_session,
+            [(task_settings, slip, seed) for slip, seed in jobs],
+            workers,
+            progress,
+            cluster=settings.cluster,
+            address=settings.ray_address,
+            forward=ExperimentProgress.worth_sending,
+            warm_up=lambda: warm_up(settings.slips[0], settings.irl_settings),
+            on_result=on_result,
+        )
+    except JobFailed as failed:
+        slip, seed = jobs[failed.index]
+        raise JobFailed(
+            failed.index, f"the session at slip {slip:g}, seed {seed} failed: {failed.reason}"
+        ) from None
