@@ -120,8 +120,8 @@ def main() -> None:
     rows = []
     small = WorldConfig()
     demos = simulate_demonstrations(small, "optimal", 15, 0)
-    rows.append(run_case("4x4 15 opt", small, demos))
-    rows.append(run_case("4x4 +100st", small, [*demos[:14], staying_demonstration(small)]))
+    rows.append(run_case("4x4 slip 0, 15 opt", small, demos))
+    rows.append(run_case("4x4 slip 0, +100st", small, [*demos[:14], staying_demonstration(small)]))
     for map_name in ("8x8", "16x16"):
         config = WorldConfig(map_name=map_name, slip=0.1)
         rows.append(
