@@ -28,11 +28,12 @@ from engine.session.status import session_status
 from engine.stages import Stage
 from engine.study.errors import StudyError
 from engine.study.people import MAX_EXTRA_GAMES, PeopleKind, SimulatedParticipant, temperament
+from engine.study.rules import rounds_left, session_done
+from engine.study.settings import StudySettings
 from engine.study.study import Study
 
 if TYPE_CHECKING:
     from engine.explanation.base import Explainer
-    from engine.session import OpenSession
 
 
 @dataclass(frozen=True)
@@ -134,36 +135,41 @@ def simulate_participant(
     )
     opened = study.open_participant_session(participant)
     try:
-        return _visit(study, opened, simulated, options, progress, should_stop)
+        run, _ = visit(
+            study.settings, opened.session, opened.save, simulated, options, progress, should_stop
+        )
+        return run
     finally:
         opened.close()
 
 
-def _explainer(study: Study, condition: str) -> Explainer | None:
+def _explainer(settings: StudySettings, condition: str) -> Explainer | None:
     """The study's explainer for the `explained` condition (settings from this process's
     environment, as the app reads them); None where no explanation is shown."""
     if condition != "explained":
         return None
     from engine.explanation import make_explainer, resolve_explainer_settings
 
-    return make_explainer(resolve_explainer_settings(study.settings.explainer, os.environ))
+    return make_explainer(resolve_explainer_settings(settings.explainer, os.environ))
 
 
-def _visit(
-    study: Study,
-    opened: OpenSession,
+def visit(
+    settings: StudySettings,
+    session: Session,
+    save: Callable[[Session], object],
     simulated: SimulatedParticipant,
     options: RoundOptions | None,
     progress: ProgressCallback | None,
     should_stop: Callable[[], bool] | None,
-) -> ParticipantRun:
-    """Follow the session's status, as the app does, until the participant is done."""
-    session = opened.session
+) -> tuple[ParticipantRun, Session]:
+    """Follow the session's status, as the app does, until the participant is done; every
+    change goes to `save` (the participant's open session; `study power` keeps them in
+    memory). Returns the run and the last session."""
     config = session.world.to_config()
-    explainer = _explainer(study, session.condition)
+    explainer = _explainer(settings, session.condition)
     extra = 0
-    rounds = study.settings.max_rounds + 1
-    while not study.is_done(session):
+    rounds = settings.max_rounds + 1
+    while not session_done(session):
         status = session_status(session)
         if status.phase in ("demonstrating", "correcting"):
             if status.needs_a_win:
@@ -177,19 +183,19 @@ def _visit(
                 round_index=status.round,
                 first_index=len(session.demonstrations),
             ):
-                session = _saved(opened, session.with_demonstration(game))
+                session = _saved(save, session.with_demonstration(game))
         elif status.phase == "training":
             session = run_round(
                 session,
-                save=opened.save,
+                save=save,
                 options=options,
                 explainer=explainer,
                 should_stop=should_stop,
             )
         elif status.phase == "reviewing":
-            session = _saved(opened, _with_stage(session, status.round, Stage.REVIEW))
+            session = _saved(save, _with_stage(session, status.round, Stage.REVIEW))
         elif status.phase == "rating":
-            session, simulated = _rate(study, opened, session, simulated, status.round)
+            session, simulated = _rate(settings, save, session, simulated, status.round)
             if progress is not None:
                 progress(SimulationProgress(session.id, status.round, rounds))
         else:  # finished: the closing questions
@@ -197,22 +203,23 @@ def _visit(
             interview = Interview(
                 answers=simulated.interview(last.rating or 1), completed_at=now_iso()
             )
-            session = _saved(opened, session.changed(interview=interview))
+            session = _saved(save, session.changed(interview=interview))
     if progress is not None:
         progress(SimulationProgress(session.id, len(session.rounds) - 1, rounds, finished=True))
-    return ParticipantRun(
+    run = ParticipantRun(
         id=session.id,
         condition=session.condition,
         temperament=simulated.temperament,
         games=len(session.demonstrations),
         win_rates=tuple(r.evaluation.win_rate for r in session.rounds if r.evaluation),
-        done=study.is_done(session),
+        done=session_done(session),
     )
+    return run, session
 
 
 def _rate(
-    study: Study,
-    opened: OpenSession,
+    settings: StudySettings,
+    save: Callable[[Session], object],
     session: Session,
     simulated: SimulatedParticipant,
     index: int,
@@ -220,11 +227,11 @@ def _rate(
     """Rate round `index` by the win rate shown, then correct (rounds left) or finish."""
     record = session.rounds[index]
     win_rate = record.evaluation.win_rate if record.evaluation is not None else 0.0
-    choice = "correct" if study.rounds_left(session) > 0 else "finish"
+    choice = "correct" if rounds_left(settings, session) > 0 else "finish"
     session = _with_stage(
         session, index, Stage.RATE, rating=simulated.rating(win_rate, index), choice=choice
     )
-    session = _saved(opened, session)
+    session = _saved(save, session)
     if choice == "correct":
         simulated = simulated.after_round(session.rounds[index])
     return session, simulated
@@ -239,7 +246,7 @@ def _with_stage(session: Session, index: int, stage: Stage, **fields: Any) -> Se
     return session.with_round_changes(index, stages_done=done, **fields)
 
 
-def _saved(opened: OpenSession, session: Session) -> Session:
-    """Save `session` through the participant's open session; the session saved."""
-    opened.save(session)
+def _saved(save: Callable[[Session], object], session: Session) -> Session:
+    """Save `session` (through the participant's open session); the session saved."""
+    save(session)
     return session

@@ -310,23 +310,18 @@ class Study:
             raise self._door_error(f"{current.id}: {error}", PARTICIPANT_TROUBLE) from error
 
     def is_done(self, session: Session) -> bool:
-        """True when the participant has nothing left to do: the session finished (a round
-        chose 'finish': at the study's last round it is the only choice) and its closing
-        questions were saved. The door then shows the farewell."""
-        from engine.session import session_status
+        """True when the participant has nothing left to do (`rules.session_done`): the
+        door then shows the farewell."""
+        from engine.study.rules import session_done
 
-        status = session_status(session)
-        return status.phase == "finished" and status.interview_done
+        return session_done(session)
 
     def rounds_left(self, session: Session) -> int:
         """Corrective rounds the participant may still ask for after the current round
-        (0 at the study's last round: the results offer 'finish' only)."""
-        from engine.session import session_status
+        (`rules.rounds_left`: 0 at the study's last round)."""
+        from engine.study.rules import rounds_left
 
-        status = session_status(session)
-        if status.phase == "finished":
-            return 0
-        return max(0, self.settings.max_rounds - status.round)
+        return rounds_left(self.settings, session)
 
     def status(self) -> list[ParticipantStatus]:
         """Where every participant stands (`engine.study.status`)."""

@@ -43,21 +43,6 @@ def _files(folder: Path) -> dict[str, Any]:
     return out
 
 
-@pytest.fixture(scope="module")
-def local_ray() -> Any:
-    """One local Ray for the module's tests (each run would otherwise start its own)."""
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    ray.init(
-        num_cpus=2,
-        include_dashboard=False,
-        log_to_driver=False,
-        logging_level="ERROR",
-        object_store_memory=128 * 1024 * 1024,
-    )
-    yield ray
-    ray.shutdown()
-
-
 def test_ray_writes_the_same_session_files_as_the_pool(tmp_path: Path, local_ray: Any) -> None:
     """Seeds 0-3 at slips 0 and 0.1: the files agree, exact parts exactly, floats to 1e-9."""
     base = ExperimentSettings(
