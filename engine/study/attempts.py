@@ -31,8 +31,12 @@ MAX_KEPT = 200
 
 
 def recent_failures(times: list[float], now: float) -> list[float]:
-    """The failure times that still count at `now` (within the window), oldest first."""
-    return sorted(t for t in times if now - WINDOW_SECONDS < t <= now + 1.0)[-MAX_KEPT:]
+    """The failure times that still count at `now` (within the window), oldest first.
+
+    A time after `now` (another process's clock, or this one set back) counts as `now`:
+    a clock change must never clear the count, nor make a wait last longer than the rule's.
+    """
+    return sorted(min(t, now) for t in times if now - WINDOW_SECONDS < t)[-MAX_KEPT:]
 
 
 def required_wait(times: list[float], now: float) -> float:

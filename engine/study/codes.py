@@ -11,6 +11,8 @@ each with its own salt, so one check costs one scrypt per participant. `SCRYPT_N
 participants and ~0.4 s at 200, inside the door's one second to the first game. Guessing
 at the door is stopped by the shared wrong-code limit, not by the hash; the hash makes a
 stolen file expensive: 31**8 ≈ 2**39.6 codes x ~2 ms ≈ 35 years per participant per core.
+Two participants drawing the same code is left to chance (at 200 participants about 2 in
+100 million): checking a new code against every stored hash would cost an add seconds.
 """
 
 from __future__ import annotations

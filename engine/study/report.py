@@ -100,8 +100,8 @@ def difference_sentence(data: ReportData) -> str:
     return f"No round has participants in both {first} and {second} yet."
 
 
-def report_markdown(data: ReportData, figures: dict[str, Path], tables: list[Path]) -> str:
-    """The text of `report.md`."""
+def report_markdown(data: ReportData, figures: dict[str, Path], tables: list[str]) -> str:
+    """The text of `report.md` (`tables`: the table files, relative to the report)."""
     rounds = data.rounds
     counts = {c: sum(p.condition == c for p in data.participants) for c in data.conditions}
     lines = [
@@ -183,7 +183,7 @@ def report_markdown(data: ReportData, figures: dict[str, Path], tables: list[Pat
     else:
         lines.append("Nobody.")
     lines += ["", "## Tables", ""]
-    lines += [f"- `{path.relative_to(path.parents[1])}`" for path in tables]
+    lines += [f"- `{name}`" for name in tables]
     lines += ["- `report.json`: the numbers of this report", ""]
     return "\n".join(lines)
 
@@ -260,7 +260,8 @@ def write_report(study: Study, out: Path) -> ReportFiles:
         numbers = out / "report.json"
         numbers.write_text(json.dumps(data.to_json(), indent=1) + "\n", encoding="utf-8")
         report = out / "report.md"
-        report.write_text(report_markdown(data, figures, table_files), encoding="utf-8")
+        names = [str(path.relative_to(out)) for path in table_files]
+        report.write_text(report_markdown(data, figures, names), encoding="utf-8")
     except OSError as error:
         raise StudyError(f"cannot be written ({error.strerror or error})", path=out) from error
     return ReportFiles(report, numbers, tuple(figures.values()), tuple(table_files), data)

@@ -229,8 +229,12 @@ class Study:
             if wait > 0:
                 return CodeCheck(None, wait, wait_words(wait))
             self._write_for_participant(path, failures_bytes([*failures, now]))
+            try:
+                participants = self.participants()
+            except StudyError as error:
+                raise self._door_error(str(error), PARTICIPANT_TROUBLE) from error
             found: Participant | None = None
-            for participant in self.participants():
+            for participant in participants:
                 # Every participant is compared, found or not (constant work per try).
                 if code_matches(typed, participant.salt, participant.code_hash) and not found:
                     found = participant

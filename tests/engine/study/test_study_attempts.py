@@ -24,6 +24,8 @@ def test_the_wait_doubles_from_one_second_to_a_minute() -> None:
     assert required_wait([100.0] * 7, 100.0) == 4.0
     assert required_wait([100.0] * 30, 100.0) == MAX_WAIT
     assert required_wait([100.0] * 30, 100.0 + WINDOW_SECONDS) == 0.0  # forgotten after 10 min
+    # A failure stamped in the future (another clock) counts as now, never longer.
+    assert required_wait([100.0] * 4 + [5000.0], 100.0) == 1.0
 
 
 def test_wrong_codes_are_limited_and_a_refused_try_is_not_checked(study: Study) -> None:

@@ -201,3 +201,12 @@ def test_two_adds_at_once_lose_nobody(tmp_path: Path) -> None:
     assert [run.wait(timeout=120) for run in runs] == [0, 0]
     ids = [p.id for p in study.participants()]
     assert ids == [f"P{n:03d}" for n in range(1, 13)]
+
+
+def test_hostile_consent_text_is_kept_as_text_without_controls(study: Study) -> None:
+    hostile = "# Consent\n\x1b]0;owned\x07Read \x1b[2Jthis\u202e. [x](http://e) <b>\xff</b>\r\nok"
+    (study.folder / "consent.md").write_bytes(hostile.encode("utf-8") + b"\xff")
+    text = study.consent_text()
+    assert "\x1b" not in text and "\x07" not in text and "\u202e" not in text
+    assert "[x](http://e) <b>" in text  # the markdown as written: the door shows it as text
+    assert text.endswith("ok\ufffd")

@@ -150,12 +150,15 @@ def test_who_is_left_out_and_why(reported: tuple[Study, Path]) -> None:
 
 def test_interview_answers_are_data_never_markup(reported: tuple[Study, Path]) -> None:
     _, out = reported
-    text = (out / "report.md").read_text()
-    assert not any(line.startswith("# Heading") for line in text.splitlines())
-    block = text[text.index("What would have made teaching the agent easier?") :]
-    fence = block.split("\n")[2]
-    assert fence.startswith("````") and fence.endswith("text")  # outlasts the answer's ```
-    assert "P001 (" in block and "<script>alert(1)</script>" in block.split(fence[:-4] + "\n")[0]
+    lines = (out / "report.md").read_text().splitlines()
+    assert not any(line.startswith("# Heading") for line in lines)
+    heading = lines.index("### What would have made teaching the agent easier?")
+    opening = lines[heading + 2]
+    assert opening == "````text"  # one backtick longer than the answer's own ```
+    closing = lines.index("````", heading + 3)
+    block = lines[heading + 3 : closing]
+    hostile = next(line for line in block if line.startswith("P001 ("))
+    assert "```" in hostile and "<script>alert(1)</script>" in hostile
 
 
 def test_escaping_helpers() -> None:
