@@ -11,6 +11,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from wumpus_tui.cli_power import add_power_parser, run_power
+from wumpus_tui.cli_support import add_cluster_arguments
+
 CONDITIONS = ("explained", "shap-only", "none")
 EXPLAINERS = ("offline", "gemini", "openai")
 PEOPLE = ("hesitant", "clumsy", "careless", "mixed")
@@ -167,6 +170,8 @@ def add_study_parser(commands: argparse._SubParsersAction) -> argparse.ArgumentP
     )
     report.add_argument("folder", type=_folder, metavar="DIR")
     report.add_argument("--out", type=Path, required=True, metavar="OUT")
+    add_power_parser(actions)
+    add_cluster_arguments(simulate)
     return study
 
 
@@ -189,5 +194,6 @@ def run_study_command(args: argparse.Namespace) -> int:
         "status": cli_study_commands.run_status,
         "simulate": cli_study_commands.run_simulate,
         "report": cli_study_commands.run_report,
+        "power": run_power,
     }[action]
     return command(args)

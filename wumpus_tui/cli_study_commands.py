@@ -13,7 +13,7 @@ import sys
 import time
 from typing import Any
 
-from wumpus_tui.cli_support import UsageError
+from wumpus_tui.cli_support import UsageError, check_cluster_arguments
 
 NEXT_STEPS = """\
 Next:
@@ -139,6 +139,7 @@ def run_simulate(args: argparse.Namespace) -> int:
     """Run simulated participants through the study; print what each did."""
     from engine.study.simulate import SimulationProgress, simulate_study
 
+    check_cluster_arguments(args)
     study = _open(args)
     total = args.participants
     started = time.perf_counter()
@@ -162,6 +163,8 @@ def run_simulate(args: argparse.Namespace) -> int:
         seed=args.seed,
         workers=args.workers,
         progress=on_progress,
+        cluster=args.cluster,
+        address=args.ray_address,
     )
     for run in result.participants:
         rates = " ".join(f"{w:.2f}" for w in run.win_rates)

@@ -22,11 +22,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from engine.demonstrations import now_iso
+from engine.loop.cluster import Cluster
 from engine.loop.pipeline import RoundOptions, run_round
 from engine.session.models import Interview, Session
 from engine.session.status import session_status
 from engine.stages import Stage
 from engine.study.errors import StudyError
+from engine.study.participants import NewParticipant, Participant
 from engine.study.people import MAX_EXTRA_GAMES, PeopleKind, SimulatedParticipant, temperament
 from engine.study.rules import rounds_left, session_done
 from engine.study.settings import StudySettings
@@ -79,26 +81,40 @@ def simulate_study(
     workers: int = 2,
     options: RoundOptions | None = None,
     progress: ProgressCallback | None = None,
+    cluster: Cluster = "local",
+    address: str | None = None,
 ) -> SimulationResult:
     """Add `participants` simulated participants to the study in `folder` and run each one's
-    session to its end; deterministic for `seed` apart from codes, times and timings."""
+    session to its end; deterministic for `seed` apart from codes, times and timings.
+
+    `cluster` "ray" runs each visit as a Ray task (`engine.loop.cluster`): the door's steps
+    (code, consent, the session's creation) happen here, the visit in memory on Ray, and
+    this process saves each participant's session as it comes back (a task may run on a
+    machine without the study folder). On the pool each worker writes as it goes.
+    """
+    from engine.loop.cluster import check_cluster, run_jobs
+
     started = time.perf_counter()
+    check_cluster(cluster)
     temperament(people, np.random.default_rng(0))  # refuses an unknown kind before adding
     study = Study.open(folder)
     added = study.add_participants(participants)
+    workers = max(1, min(workers, len(added)))
+    if study.settings.explainer != "offline":
+        workers, cluster = 1, "local"  # network-bound and rate-limited; keys stay here
+    if cluster == "ray":
+        runs = _on_ray(study, added, people, seed, options, workers, address, progress)
+        return SimulationResult(tuple(runs), time.perf_counter() - started)
     jobs = [
         (str(study.folder), new.participant.id, new.code, people, seed, options) for new in added
     ]
-    workers = max(1, min(workers, len(jobs)))
-    if study.settings.explainer != "offline":
-        workers = 1  # network-bound and rate-limited; keys stay in this process
     if workers == 1:
         runs = [simulate_participant(*job, progress=progress) for job in jobs]
     else:
-        from engine.loop.parallel import run_in_processes, warm_up
+        from engine.loop.parallel import warm_up
 
         irl = options.irl_settings if options is not None else None
-        runs = run_in_processes(
+        runs = run_jobs(
             simulate_participant,
             jobs,
             workers,
@@ -106,6 +122,27 @@ def simulate_study(
             warm_up=lambda: warm_up(study.settings.world.slip, irl),
         )
     return SimulationResult(tuple(runs), time.perf_counter() - started)
+
+
+def _at_the_door(
+    study: Study, new: NewParticipant, people: PeopleKind, seed: int
+) -> tuple[Participant, SimulatedParticipant]:
+    """The door's steps for one simulated participant: the code typed as people type it
+    (lower case, spaces), waited out if the shared limit says so, consent agreed."""
+    participant_id, code = new.participant.id, new.code
+    rng = np.random.default_rng([seed, int(participant_id[1:])])
+    typed = code.lower() if rng.random() < 0.5 else code.replace("-", " ")
+    check = study.check_code(typed)
+    while check.wait_seconds > 0:  # another door's wrong codes: wait as a person is told to
+        time.sleep(check.wait_seconds)
+        check = study.check_code(typed)
+    if check.participant is None or check.participant.id != participant_id:
+        raise StudyError(f"the code of {participant_id} did not open its session")
+    participant = study.record_consent(participant_id, agreed=True)
+    simulated = SimulatedParticipant(
+        temperament(people, rng), participant.condition, seed=int(rng.integers(2**31))
+    )
+    return participant, simulated
 
 
 def simulate_participant(
@@ -120,19 +157,8 @@ def simulate_participant(
 ) -> ParticipantRun:
     """One simulated participant's whole visit, through the door's calls (a worker's job)."""
     study = Study.open(Path(folder))
-    number = int(participant_id[1:])
-    rng = np.random.default_rng([seed, number])
-    typed = code.lower() if rng.random() < 0.5 else code.replace("-", " ")
-    check = study.check_code(typed)
-    while check.wait_seconds > 0:  # another door's wrong codes: wait as a person is told to
-        time.sleep(check.wait_seconds)
-        check = study.check_code(typed)
-    if check.participant is None or check.participant.id != participant_id:
-        raise StudyError(f"the code of {participant_id} did not open its session")
-    participant = study.record_consent(participant_id, agreed=True)
-    simulated = SimulatedParticipant(
-        temperament(people, rng), participant.condition, seed=int(rng.integers(2**31))
-    )
+    new = NewParticipant(study.participant(participant_id), code)
+    participant, simulated = _at_the_door(study, new, people, seed)
     opened = study.open_participant_session(participant)
     try:
         run, _ = visit(
@@ -141,6 +167,53 @@ def simulate_participant(
         return run
     finally:
         opened.close()
+
+
+def visit_in_memory(
+    settings: StudySettings,
+    session: Session,
+    simulated: SimulatedParticipant,
+    options: RoundOptions | None,
+    progress: ProgressCallback | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> tuple[ParticipantRun, Session]:
+    """A visit that writes nothing (a Ray task's job): the run and the last session."""
+    return visit(settings, session, lambda _s: None, simulated, options, progress, should_stop)
+
+
+def _on_ray(
+    study: Study,
+    added: list[NewParticipant],
+    people: PeopleKind,
+    seed: int,
+    options: RoundOptions | None,
+    workers: int,
+    address: str | None,
+    progress: ProgressCallback | None,
+) -> list[ParticipantRun]:
+    """The door's steps here, every visit a Ray task, each session saved here on return."""
+    from engine.loop.cluster import run_jobs
+
+    jobs, who = [], []
+    for new in added:
+        participant, simulated = _at_the_door(study, new, people, seed)
+        opened = study.open_participant_session(participant)  # made as the door makes it
+        session = opened.session
+        opened.close()
+        jobs.append((study.settings, session, simulated, options))
+        who.append(participant)
+
+    def save(index: int, result: tuple[ParticipantRun, Session]) -> None:
+        opened = study.open_participant_session(who[index])
+        try:
+            opened.save(result[1])
+        finally:
+            opened.close()
+
+    results = run_jobs(
+        visit_in_memory, jobs, workers, progress, cluster="ray", address=address, on_result=save
+    )
+    return [run for run, _ in results]
 
 
 def _explainer(settings: StudySettings, condition: str) -> Explainer | None:

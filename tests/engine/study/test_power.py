@@ -22,7 +22,7 @@ def test_wilson_interval_against_known_values() -> None:
     low, high = wilson_interval(5, 10)
     assert math.isclose(low, 0.23659, abs_tol=1e-4) and math.isclose(high, 0.76341, abs_tol=1e-4)
     low, high = wilson_interval(10, 10)
-    assert math.isclose(low, 0.72247, abs_tol=1e-4) and high == 1.0
+    assert math.isclose(low, 0.72247, abs_tol=1e-4) and math.isclose(high, 1.0)
     with pytest.raises(ValueError):
         wilson_interval(0, 0)
 
