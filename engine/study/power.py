@@ -213,7 +213,7 @@ def study_power(
     """Run the simulated studies (see the module's docstring) and tabulate their power."""
     import time
 
-    from engine.loop.cluster import check_cluster, run_jobs
+    from engine.loop.cluster import JobFailed, check_cluster, run_jobs
 
     check_cluster(cluster)
     least = MIN_PER_ARM * len(settings.conditions)
@@ -239,14 +239,22 @@ def study_power(
         if progress is not None:
             progress(PowerProgress(done[0], len(jobs)))
 
-    results = run_jobs(
-        participant_job,
-        jobs,
-        workers,
-        counted,
-        cluster=cluster,  # type: ignore[arg-type]
-        address=address,
-    )
+    try:
+        results = run_jobs(
+            participant_job,
+            jobs,
+            workers,
+            counted,
+            cluster=cluster,  # type: ignore[arg-type]
+            address=address,
+        )
+    except JobFailed as failed:
+        _, study, number, condition, _, _ = jobs[failed.index]
+        raise JobFailed(
+            failed.index,
+            f"simulated study {study}, participant {number} ({condition}, seed {seed}) "
+            f"failed: {failed.reason}",
+        ) from None
     rates = {(job[1], job[2]): won for job, won in zip(jobs, results, strict=True)}
     conditions = {(job[1], job[2]): job[3] for job in jobs}
     rounds = sorted({1, settings.max_rounds})
