@@ -13,31 +13,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from wumpus_tui.cli_support import UsageError, add_cluster_arguments, check_cluster_arguments
+from wumpus_tui.cli_support import (
+    UsageError,
+    add_cluster_arguments,
+    check_cluster_arguments,
+    whole_number,
+)
 
 PEOPLE = ("hesitant", "clumsy", "careless", "mixed")
 
 
-def _positive(text: str) -> int:
-    """A whole number of 1 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be 1 or more, got {value}")
-    return value
-
-
-def _natural(text: str) -> int:
-    """A whole number of 0 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
-    return value
+_positive = whole_number(1)
+_natural = whole_number(0)
 
 
 def add_power_parser(actions: argparse._SubParsersAction) -> argparse.ArgumentParser:

@@ -12,7 +12,7 @@ import argparse
 from pathlib import Path
 
 from wumpus_tui.cli_power import add_power_parser, run_power
-from wumpus_tui.cli_support import add_cluster_arguments
+from wumpus_tui.cli_support import add_cluster_arguments, whole_number
 
 CONDITIONS = ("explained", "shap-only", "none")
 EXPLAINERS = ("offline", "gemini", "openai")
@@ -26,26 +26,8 @@ def _folder(text: str) -> Path:
     return Path(text)
 
 
-def _count(text: str) -> int:
-    """A whole number of 1 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be 1 or more, got {value}")
-    return value
-
-
-def _natural(text: str) -> int:
-    """A whole number of 0 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
-    return value
+_count = whole_number(1)
+_natural = whole_number(0)
 
 
 def add_study_parser(commands: argparse._SubParsersAction) -> argparse.ArgumentParser:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -64,3 +65,18 @@ def check_cluster_arguments(args: argparse.Namespace) -> None:
     """`--ray-address` goes with `--cluster ray` (a UsageError otherwise)."""
     if getattr(args, "ray_address", None) and getattr(args, "cluster", "local") != "ray":
         raise UsageError("--ray-address goes with --cluster ray")
+
+
+def whole_number(least: int) -> Callable[[str], int]:
+    """An argparse type: a whole number of at least `least`, refused in plain words."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"must be {least} or more, got {value}")
+        return value
+
+    return parse
