@@ -63,6 +63,8 @@ class WumpusApp(App[int]):
         """`options` are what `make_app` was given (tests inject fakes through them)."""
         super().__init__()
         self.options = options
+        self.door = options.door
+        """A study participant's door (`study join`), or None for the ordinary app."""
         self.workspace = Workspace(sessions_dir, store=options.store, clock=options.clock)
         self.rounds = RoundWorker(self)
         self.exits = Exits(self)
@@ -96,7 +98,10 @@ class WumpusApp(App[int]):
     # -- start-up ----------------------------------------------------------------------------
 
     def get_default_screen(self) -> Screen:
-        """The home screen is the bottom of the stack: every "back to home" pops to it."""
+        """The home screen is the bottom of the stack: every "back to home" pops to it (a
+        study's door has none: its code screen is the bottom)."""
+        if self.door is not None:
+            return self.door.first_screen()
         from wumpus_tui.screens.home import HomeScreen
 
         return HomeScreen()
@@ -160,7 +165,11 @@ class WumpusApp(App[int]):
         self.call_after_refresh(lambda: self.check_size(self.size.width, self.size.height))
 
     def go_home(self) -> None:
-        """Close the session and return to the home screen."""
+        """Close the session and return to the home screen (a participant has none:
+        leaving saves and quits)."""
+        if self.door is not None:
+            self.action_quit()
+            return
         self.close_session()
         while len(self.screen_stack) > 1:
             self.pop_screen()
@@ -183,7 +192,8 @@ class WumpusApp(App[int]):
             self.go_home()
             return
         status = session_status(session)
-        self.goto(for_status(session, status))
+        door = self.door
+        self.goto(door.screen_for(session, status) if door else for_status(session, status))
         if status.phase == "training" and not self.round_running:
             self.start_round()
 
@@ -233,6 +243,19 @@ class WumpusApp(App[int]):
             self.show_error("The example cannot be opened", str(error))
             return
         self.open_session(target.stem)
+
+    def enter_session(self, current: OpenSession) -> None:
+        """Make `current` (opened and locked elsewhere: a study's door) the open session and
+        go where it stands."""
+        self.close_session()
+        self.workspace.adopt(current)
+        self.show_phase()
+
+    @property
+    def log_folder(self) -> Path:
+        """The folder the error log is kept under (its `.logs`): the sessions folder, or a
+        study's own folder in its door."""
+        return self.door.log_folder if self.door is not None else self.store.folder
 
     def replace_session(self, session: Session) -> None:
         """Make `session` the open one without saving it (the next save writes it)."""

@@ -60,7 +60,8 @@ class Exits:
         if error is None:
             from wumpus_tui.farewell import farewell_text, session_screen
 
-            app.farewell = farewell_text(app.session, session_screen(app.screen_stack))
+            words = app.door.farewell if app.door is not None else farewell_text
+            app.farewell = words(app.session, session_screen(app.screen_stack))
             app.close_session()
             app.exit(0)
             return
@@ -94,7 +95,7 @@ class Exits:
         error = await self.save_for_exit()
         if error is not None:
             report = f"wumpus-tui: error: the session could not be saved at hangup: {error}"
-            log_failure(app.store.folder, report)
+            log_failure(app.log_folder, report)
             with contextlib.suppress(Exception):
                 print(report, file=sys.__stderr__, flush=True)
         app.close_session()

@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from engine.explanation import ExplainerSettings
     from engine.session import SessionStore
     from wumpus_tui.pipeline import RoundRunner
+    from wumpus_tui.study_door import StudyDoor
 
 EXAMPLES_DIR = Path(__file__).resolve().parents[1] / "sessions"
 """The repository's example sessions (present in a source checkout)."""
@@ -65,6 +66,9 @@ class AppOptions:
     """Import the training stack in a thread after the first frame."""
     store: SessionStore | None = None
     """The sessions store (None: one on the sessions folder; tests inject failing storage)."""
+    door: StudyDoor | None = None
+    """A study participant's door (`study join`): the code, the consent and their own
+    session, nothing else (no home, no settings file). None: the ordinary app."""
 
 
 def default_settings_path(folder: Path | None) -> Path:
@@ -92,7 +96,7 @@ def make_app(
     GIL for ~0.4 s) is paid on the home screen, not while a round trains.
     """
     folder = Path(sessions_dir).expanduser() if sessions_dir is not None else None
-    if options.get("settings_path") is None:
+    if options.get("settings_path") is None and options.get("door") is None:
         options["settings_path"] = default_settings_path(folder)
     fields = AppOptions(explainer_settings=explainer_settings, seed=seed, **options)
     if clock is not None:

@@ -1,9 +1,10 @@
-"""Messages the App's round worker posts from its thread, handled on the event loop.
+"""Messages the App's workers post from their threads, handled on the event loop.
 
 Why one module: thread workers never touch widgets; they post these, and only the App's
 handlers change state and screens (harlequin's habit), so every cross-thread signal is listed
-here. Each carries its `RoundRun`, so the App ignores a run it no longer listens to (a session
-closed while its round still ran must not be written by anything later).
+here. The round worker's carry its `RoundRun`, so the App ignores a run it no longer listens
+to (a session closed while its round still ran must not be written by anything later); a
+study's door posts what its code and consent checks found.
 """
 
 from __future__ import annotations
@@ -13,8 +14,9 @@ from typing import TYPE_CHECKING
 from textual.message import Message
 
 if TYPE_CHECKING:
-    from engine.session import Session
+    from engine.session import OpenSession, Session
     from engine.stages import RoundProgress
+    from engine.study import CodeCheck
     from wumpus_tui.round_worker import RoundRun
 
 
@@ -67,3 +69,31 @@ class RoundFailed(Message):
         self.error = error
         self.details = details
         """The traceback (for the log, never the screen)."""
+
+
+class CodeChecked(Message):
+    """A study's door checked a typed code in its thread: `check` is the study's answer, or
+    None when the check itself failed (`trouble`: what the participant is told)."""
+
+    def __init__(self, check: CodeCheck | None, trouble: str | None = None) -> None:
+        super().__init__()
+        self.check = check
+        self.trouble = trouble
+
+
+class ParticipantEntered(Message):
+    """A study's door opened the participant's own session (`current`, locked), or could
+    not: `trouble` is what they are told (the details are in the study's log)."""
+
+    def __init__(self, current: OpenSession | None, trouble: str | None = None) -> None:
+        super().__init__()
+        self.current = current
+        self.trouble = trouble
+
+
+class ConsentDeclined(Message):
+    """A study's door stored that the participant declined (or could not: `trouble`)."""
+
+    def __init__(self, trouble: str | None = None) -> None:
+        super().__init__()
+        self.trouble = trouble

@@ -206,7 +206,7 @@ class RoundWorker:
         app = self._app
         for screen in self._following():
             screen.show_cancelled(failed=True)
-        where = log_failure(app.store.folder, f"Round {round_index} failed:\n{details}")
+        where = log_failure(app.log_folder, f"Round {round_index} failed:\n{details}")
         if app.exits.quitting:
             return
         if isinstance(error, WumpusError):

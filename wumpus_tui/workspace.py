@@ -53,6 +53,13 @@ class Workspace:
         self.current = self.store.open(reference)
         return self.current.session
 
+    def adopt(self, current: OpenSession) -> Session:
+        """Make a session opened (and locked) elsewhere the open one, e.g. a study
+        participant's, which the study creates and opens."""
+        self.close()
+        self.current = current
+        return current.session
+
     def create(self, name: str, **fields: Any) -> Session:
         """Create, lock and save a new session stamped with the clock; raises `SessionError`
         or `ValueError` (the session stays open if only the stamp could not be written)."""
