@@ -74,12 +74,19 @@ def save_at(made: StudyFolder, session: Session) -> None:
 
 
 def session_at(made: StudyFolder, participant_id: str, phase: str) -> Session:
-    """The participant's session at `phase`, saved: 'playing' (1 of 2 games), 'results'
-    (round 0 trained), 'last-results' (the study's last round trained, reviewed),
-    'interview' (finished, questions open), 'done' (finished, questions answered)."""
+    """The participant's session at `phase`, saved: 'playing' (1 of 2 games), 'training'
+    (2 good games, not trained), 'results' (round 0 trained), 'last-results' (the study's
+    last round trained, reviewed), 'interview' (finished, questions open), 'done'
+    (finished, questions answered)."""
     from engine.session import Interview
+    from engine.simulation import simulate_demonstrations
 
     session = agreed_session(made, participant_id)
+    if phase == "training":
+        games = simulate_demonstrations(session.world.to_config(), "optimal", 2, 0)
+        session = session.changed(demonstrations=games)
+        save_at(made, session)
+        return session
     session = add_demonstrations(session, 1, 0)
     if phase != "playing":
         session = add_demonstrations(session, 1, 0, seed=1)

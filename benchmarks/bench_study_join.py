@@ -1,0 +1,170 @@
+"""`study join` to the first game: a fresh process opens the study, the participant's code is
+typed, the consent agreed, and the first game is on screen (its session made on the way).
+
+Target (issue 22): ≤ 1 s warm: the program's own time (launch to the code screen's first
+frame, then Enter on the code to the consent, then Enter on the consent to the first game),
+not the person's typing; warm as a person finds it (the interpreter's and the disk's caches
+warm: the best of a few launches after one that warms them, and the app's warm-up import
+of the training stack over while the code is typed, as it is for anyone who types). The
+baseline in the same run is the ordinary app's way to a first game (a fresh process, then n,
+Enter: a new session with the defaults), so the ratio says what the door adds (the study's
+files, one scrypt per participant, the consent, the session made in the study) whatever the
+machine's load. The study has 24 participants.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from benchmarks.timing import print_table, verdict
+
+REPO = Path(__file__).resolve().parents[1]
+JOIN_TARGET = 1.0
+PARTICIPANTS = 24
+
+COMMON = """
+import asyncio, sys, time
+
+async def until(app, name):
+    while type(app.screen).__name__ != name:
+        await asyncio.sleep(0.002)
+
+async def keyed(pilot, app, keys, name):
+    # Seconds from the keys to the screen `name` drawn.
+    start = time.perf_counter()
+    await pilot.press(*keys)
+    await until(app, name)
+    await pilot.pause()
+    return time.perf_counter() - start
+
+def ready(app):
+    print("FRAME", time.time(), flush=True)
+"""
+
+JOIN = (
+    COMMON
+    + """
+from pathlib import Path
+from wumpus_tui.study_door import make_door_app
+
+async def main():
+    app = make_door_app(Path(sys.argv[1]), on_ready=ready)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await app.workers.wait_for_complete()  # the warm-up, over while a person types
+        steps = await keyed(pilot, app, [*sys.argv[2], "enter"], "StudyConsentScreen")
+        steps += await keyed(pilot, app, ["enter"], "StudyDemonstrationScreen")
+        print("STEPS", steps, flush=True)
+        app.exit()
+
+asyncio.run(main())
+"""
+)
+
+ORDINARY = (
+    COMMON
+    + """
+from wumpus_tui.factory import make_app
+
+async def main():
+    app = make_app(sys.argv[1], examples_dir=None, on_ready=ready)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await app.workers.wait_for_complete()
+        steps = await keyed(pilot, app, ["n", "enter"], "DemonstrationScreen")
+        print("STEPS", steps, flush=True)
+        app.exit()
+
+asyncio.run(main())
+"""
+)
+
+
+def _launch(code: str, *args: str) -> float:
+    """The program's seconds to the first game: launch to the first frame, plus the keyed
+    steps after it (the person's typing left out)."""
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    start = time.time()
+    out = subprocess.run(
+        [sys.executable, "-c", code, *args], capture_output=True, text=True, env=env, check=True
+    ).stdout
+    values = dict(line.split()[:2] for line in out.splitlines() if line[:5] in ("FRAME", "STEPS"))
+    if set(values) != {"FRAME", "STEPS"}:
+        raise RuntimeError(f"no FRAME and STEPS lines: {out!r}")
+    return float(values["FRAME"]) - start + float(values["STEPS"])
+
+
+def _study(folder: Path) -> str:
+    """A study of `PARTICIPANTS` in `folder`; the last participant's code (all are tried)."""
+    from engine.study import Study, StudySettings
+
+    study = Study.create(folder, StudySettings(title="Benchmark study"))
+    added = study.add_participants(PARTICIPANTS)
+    return added[-1].code
+
+
+def measure(runs: int = 3) -> tuple[float, float]:
+    """Best seconds to the first game through the door (a fresh copy of the study each
+    time: the session is made on the way) and through the ordinary app, after a warm-up."""
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        code = _study(root / "template")
+        door: list[float] = []
+        ordinary: list[float] = []
+        for run in range(runs + 1):  # the first launch of each warms the caches
+            folder = root / f"study-{run}"
+            shutil.copytree(root / "template", folder)
+            door.append(_launch(JOIN, str(folder), code))
+            sessions = root / f"sessions-{run}"
+            sessions.mkdir()
+            ordinary.append(_launch(ORDINARY, str(sessions)))
+        return min(door[1:]), min(ordinary[1:])
+
+
+def check_cost(repeats: int = 5) -> float:
+    """Seconds of one right code's check against `PARTICIPANTS` participants (the scrypts,
+    the shared count under the lock): what the thread worker takes off the event loop."""
+    from engine.study import Study
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "study"
+        code = _study(folder)
+        study = Study.open(folder)
+        best = float("inf")
+        for _ in range(repeats):
+            start = time.perf_counter()
+            study.check_code(code)
+            best = min(best, time.perf_counter() - start)
+        return best
+
+
+def main() -> None:
+    """Print the door's time to the first game against the ordinary app's."""
+    door, ordinary = measure()
+    check = check_cost()
+    rows = [
+        (
+            "study join → first game (s)",
+            door,
+            f"≤ {JOIN_TARGET}",
+            door / ordinary,
+            verdict(door <= JOIN_TARGET),
+        ),
+        ("  ordinary app n, Enter → first game (s)", ordinary, "", 1.0, "baseline"),
+        (
+            f"  code check, {PARTICIPANTS} participants (s)",
+            check,
+            "",
+            check / door,
+            "share of the door",
+        ),
+    ]
+    print_table("study join", ("measure", "value", "target", "ratio", "verdict"), rows)
+
+
+if __name__ == "__main__":
+    main()
