@@ -217,3 +217,31 @@ def test_a_damaged_study_file_is_named(tmp_path: Path, capsys, damage: str) -> N
     err = capsys.readouterr().err
     if damage == "study.toml":
         assert code == 1 and damage in err
+
+
+async def test_a_session_open_in_another_window_is_said_plainly(tmp_path: Path) -> None:
+    made = make_study(tmp_path / "study")
+    session_at(made, "P001", "playing")
+    elsewhere = made.study.store.open("P001")  # another door holds its lock
+    try:
+        app = door_app(made.folder)
+        async with app.run_test(size=(80, 24)) as pilot:
+            await type_code(pilot, app, made.codes["P001"])
+            await wait_until(pilot, lambda: isinstance(app.screen, StudyEndScreen))
+            shown = str(app.screen.query_one("#study-end-message").render())
+            assert "another window" in shown
+            assert app.session is None
+    finally:
+        elsewhere.close()
+
+
+async def test_the_door_writes_no_settings_file(tmp_path: Path) -> None:
+    made = make_study(tmp_path / "study")
+    before = sorted(p.relative_to(made.folder) for p in made.folder.rglob("*"))
+    app = door_app(made.folder)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("f2")  # high contrast: on for this window, remembered nowhere
+        assert app.theme == "wumpus-high-contrast"
+    after = sorted(p.relative_to(made.folder) for p in made.folder.rglob("*"))
+    assert after == before
+    assert app.settings_path is None
