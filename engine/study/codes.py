@@ -2,17 +2,20 @@
 
 A code is 8 characters from an alphabet without look-alikes (no 0/O, no 1/I/L), shown as
 two groups of four ("K7QX-M3TD"); case, spaces and dashes do not matter when typed. Only a
-salted `hashlib.scrypt` hash is stored, so a copied `participants.json` does not open
-anybody's session.
+salted hash is stored, so a copied `participants.json` opens nobody's session.
 
-Cost: a typed code is checked against every participant (the code alone says who it is),
-each with its own salt, so one check costs one scrypt per participant. `SCRYPT_N` = 2**10
-(r 8, p 1: 1 MiB of memory) takes about 1.5-2.5 ms here: a check is ~40 ms at 24
-participants and ~0.4 s at 200, inside the door's one second to the first game. Guessing
-at the door is stopped by the shared wrong-code limit, not by the hash; the hash makes a
-stolen file expensive: 31**8 ≈ 2**39.6 codes x ~2 ms ≈ 35 years per participant per core.
+The hash, and why it is built in two steps: a typed code must be compared with every
+participant (the code alone says who it is). One `hashlib.scrypt` per participant, each with
+its own salt, makes a check grow with the study (at 2 ms each, 0.4 s at 200 participants,
+seconds on a busy machine) and a door slower than its one second. So the code is stretched
+once, with the study's scrypt salt and cost (`CodeKey`: n 2**13, r 8, p 1, 8 MiB, ~25 ms
+here), and each participant's hash is an HMAC-SHA256 of that stretched key with the
+participant's own salt: a check is one scrypt plus microseconds per participant. The cost
+of guessing from a stolen file is one scrypt per guess for all participants at once:
+31**8 ≈ 2**39.6 codes, about 3 core-years to find anybody's, ~700 to find a given one's;
+at the door, guessing is stopped by the shared wrong-code limit instead.
 Two participants drawing the same code is left to chance (at 200 participants about 2 in
-100 million): checking a new code against every stored hash would cost an add seconds.
+100 million).
 """
 
 from __future__ import annotations
@@ -21,22 +24,55 @@ import hashlib
 import hmac
 import secrets
 
+from pydantic import BaseModel, ConfigDict, Field
+
 CODE_ALPHABET = "ABCDEFGHJKMNPQRSTUVWXYZ23456789"
 """31 characters: the letters but I, L and O, and the digits but 0 and 1."""
 
 CODE_LENGTH = 8
 """Characters per code: 31**8 ≈ 8.5e11 codes, about 39.6 bits."""
 
-SCRYPT_N = 2**10
-"""scrypt's CPU/memory cost (see the module docstring for why this value)."""
+SCRYPT_N = 2**13
+"""scrypt's CPU/memory cost of a new study (see the module docstring for why)."""
 SCRYPT_R = 8
 """scrypt's block size."""
 SCRYPT_P = 1
 """scrypt's parallelism."""
-HASH_BYTES = 32
-"""Length of a stored hash."""
 SALT_BYTES = 16
-"""Length of a participant's salt."""
+"""Length of a salt."""
+
+
+class CodeKey(BaseModel):
+    """How a study stretches its codes: scrypt's salt and cost, stored with the hashes so
+    that a study made with other costs still checks its codes."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    salt: str = Field(pattern=r"^[0-9a-f]{16,128}$")
+    """The study's scrypt salt, hex."""
+    n: int = Field(ge=2, le=2**20)
+    """scrypt's cost (a power of two)."""
+    r: int = Field(ge=1, le=64)
+    """scrypt's block size."""
+    p: int = Field(ge=1, le=16)
+    """scrypt's parallelism."""
+
+    @classmethod
+    def new(cls) -> CodeKey:
+        """A fresh key with a random salt and this program's cost."""
+        return cls(salt=new_salt(), n=SCRYPT_N, r=SCRYPT_R, p=SCRYPT_P)
+
+    def stretch(self, typed: str) -> bytes:
+        """The code (any typed form: it is normalised) stretched by scrypt, 32 bytes."""
+        return hashlib.scrypt(
+            normalise_code(typed).encode("utf-8"),
+            salt=bytes.fromhex(self.salt),
+            n=self.n,
+            r=self.r,
+            p=self.p,
+            maxmem=256 * 1024 * 1024,
+            dklen=32,
+        )
 
 
 def new_code() -> str:
@@ -66,27 +102,20 @@ def new_salt() -> str:
     return secrets.token_hex(SALT_BYTES)
 
 
-def hash_code(code: str, salt: str) -> str:
-    """The stored hash of `code` (any form: it is normalised) with `salt` (hex), hex."""
-    return hashlib.scrypt(
-        normalise_code(code).encode("utf-8"),
-        salt=bytes.fromhex(salt),
-        n=SCRYPT_N,
-        r=SCRYPT_R,
-        p=SCRYPT_P,
-        dklen=HASH_BYTES,
-    ).hex()
+def participant_hash(stretched: bytes, salt: str) -> str:
+    """A participant's stored hash: HMAC-SHA256 of their salt keyed by the stretched code."""
+    return hmac.new(stretched, bytes.fromhex(salt), hashlib.sha256).hexdigest()
 
 
-def code_matches(typed: str, salt: str, code_hash: str) -> bool:
-    """True if `typed` hashes to `code_hash` with `salt`; compared in constant time."""
-    return hmac.compare_digest(hash_code(typed, salt), code_hash)
+def hash_matches(stretched: bytes, salt: str, code_hash: str) -> bool:
+    """True if the stretched code gives `code_hash` with `salt`; compared in constant time."""
+    return hmac.compare_digest(participant_hash(stretched, salt), code_hash)
 
 
 def well_formed(typed: str) -> bool:
     """True if `typed`, normalised, could be a code (right length and alphabet).
 
-    Not used to skip the hashing (every try costs the same); callers may use it to say
+    Not used to skip the hashing (every try costs the same); a door may use it to say
     "a code has 8 letters and digits" before anything is counted.
     """
     code = normalise_code(typed)

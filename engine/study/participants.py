@@ -25,6 +25,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from engine.demonstrations import now_iso
 from engine.file_limits import read_limited
 from engine.session.models import Condition
+from engine.study.codes import CodeKey
 from engine.study.errors import StudyError
 
 PARTICIPANTS_SCHEMA_VERSION = 1
@@ -57,7 +58,8 @@ class Participant(BaseModel):
     salt: str = Field(pattern=r"^[0-9a-f]{16,128}$")
     """The salt of the code's hash, hex."""
     code_hash: str = Field(pattern=r"^[0-9a-f]{32,128}$")
-    """`hashlib.scrypt` of the normalised code with `salt`, hex; the code itself is not kept."""
+    """HMAC-SHA256 (keyed by the code stretched with `hashlib.scrypt`, `ParticipantsFile.
+    code_key`) of `salt`, hex (`engine.study.codes`); the code itself is not kept."""
     created: str
     """ISO 8601 time the participant was added."""
     consent: Consent = "pending"
@@ -91,6 +93,8 @@ class ParticipantsFile(BaseModel):
 
     schema_version: Literal[1] = PARTICIPANTS_SCHEMA_VERSION
     """Version of the participants file format."""
+    code_key: CodeKey
+    """How the study stretches its codes before each participant's salted hash."""
     participants: tuple[Participant, ...] = ()
     """Every participant, in the order added."""
 
@@ -102,6 +106,10 @@ class ParticipantsFile(BaseModel):
         if repeated:
             raise ValueError(f"participant ids are repeated: {', '.join(repeated)}")
         return value
+
+    def with_participants(self, participants: tuple[Participant, ...]) -> ParticipantsFile:
+        """The same file with these participants (validated: ids stay unique)."""
+        return ParticipantsFile(code_key=self.code_key, participants=participants)
 
     def to_bytes(self) -> bytes:
         """The file's bytes (UTF-8 JSON, one participant per line block)."""
@@ -147,9 +155,11 @@ def balanced_conditions(
     return out
 
 
-def new_participant(number: int, condition: str, assigned: Assigned) -> NewParticipant:
+def new_participant(
+    number: int, condition: str, assigned: Assigned, key: CodeKey
+) -> NewParticipant:
     """A participant numbered `number` with a fresh code; only the code's hash is kept."""
-    from engine.study.codes import hash_code, new_code, new_salt
+    from engine.study.codes import new_code, new_salt, participant_hash
 
     code = new_code()
     salt = new_salt()
@@ -158,7 +168,7 @@ def new_participant(number: int, condition: str, assigned: Assigned) -> NewParti
         condition=condition,  # type: ignore[arg-type]
         assigned=assigned,
         salt=salt,
-        code_hash=hash_code(code, salt),
+        code_hash=participant_hash(key.stretch(code), salt),
         created=now_iso(),
     )
     return NewParticipant(participant, code)

@@ -35,7 +35,7 @@ from engine.study.attempts import (
     required_wait,
     wait_words,
 )
-from engine.study.codes import code_matches
+from engine.study.codes import CodeKey, hash_matches
 from engine.study.consent import CONSENT_NAME, consent_template, read_consent
 from engine.study.errors import PARTICIPANT_TROUBLE, StudyError
 from engine.study.participants import (
@@ -126,7 +126,9 @@ class Study:
         with study._locked():
             if (folder / SETTINGS_NAME).exists():
                 raise StudyError("the folder already holds a study", path=folder / SETTINGS_NAME)
-            study._write(folder / PARTICIPANTS_NAME, ParticipantsFile().to_bytes())
+            study._write(
+                folder / PARTICIPANTS_NAME, ParticipantsFile(code_key=CodeKey.new()).to_bytes()
+            )
             consent = folder / CONSENT_NAME
             if not consent.exists():
                 study._write(consent, consent_template(settings.title).encode("utf-8"))
@@ -199,13 +201,15 @@ class Study:
                     self.settings.conditions, self.settings.seed, balanced, n
                 )
                 added = [
-                    new_participant(first + i, c, "balanced") for i, c in enumerate(conditions)
+                    new_participant(first + i, c, "balanced", current.code_key)
+                    for i, c in enumerate(conditions)
                 ]
             else:
-                added = [new_participant(first + i, condition, "chosen") for i in range(n)]
-            updated = ParticipantsFile(
-                participants=(*existing, *(new.participant for new in added))
-            )
+                added = [
+                    new_participant(first + i, condition, "chosen", current.code_key)
+                    for i in range(n)
+                ]
+            updated = current.with_participants((*existing, *(new.participant for new in added)))
             self._write(path, updated.to_bytes())
         return added
 
@@ -230,14 +234,15 @@ class Study:
                 return CodeCheck(None, wait, wait_words(wait))
             self._write_for_participant(path, failures_bytes([*failures, now]))
             try:
-                participants = self.participants()
+                current = read_participants(self.folder / PARTICIPANTS_NAME)
             except StudyError as error:
                 raise self._door_error(str(error), PARTICIPANT_TROUBLE) from error
+            stretched = current.code_key.stretch(typed)  # once, whoever it belongs to
             found: Participant | None = None
-            for participant in participants:
-                # Every participant is compared, found or not (constant work per try).
-                if code_matches(typed, participant.salt, participant.code_hash) and not found:
-                    found = participant
+            for participant in current.participants:
+                # Every participant is compared, found or not (the same work for every try).
+                if hash_matches(stretched, participant.salt, participant.code_hash):
+                    found = found or participant
             if found is None:
                 return CodeCheck(None, 0.0, WRONG_CODE)
             self._write_for_participant(path, failures_bytes(failures))
@@ -259,9 +264,7 @@ class Study:
             participants = tuple(
                 updated if p.id == participant_id else p for p in current.participants
             )
-            self._write_for_participant(
-                path, ParticipantsFile(participants=participants).to_bytes()
-            )
+            self._write_for_participant(path, current.with_participants(participants).to_bytes())
         return updated
 
     # -- the participant's session --------------------------------------------------------------

@@ -11,7 +11,15 @@ import pytest
 from study_helpers import small_settings
 
 from engine.study import Study, StudyError, StudySettings, normalise_code
-from engine.study.codes import CODE_ALPHABET, code_matches, hash_code, new_salt
+from engine.study.codes import (
+    CODE_ALPHABET,
+    SCRYPT_N,
+    CodeKey,
+    hash_matches,
+    new_salt,
+    participant_hash,
+)
+from engine.study.participants import read_participants
 from engine.study.settings import settings_toml
 
 
@@ -81,10 +89,21 @@ def test_codes_look_right_and_only_their_hash_is_stored(study: Study) -> None:
 def test_normalise_code_ignores_case_spaces_and_dashes() -> None:
     assert normalise_code(" abcd - efgh ") == "ABCDEFGH"
     assert normalise_code("ab cd\tef–gh") == "ABCDEFGH"
+    key = CodeKey(salt=new_salt(), n=16, r=8, p=1)
     salt = new_salt()
-    stored = hash_code("ABCD-EFGH", salt)
-    assert code_matches("abcdefgh", salt, stored)
-    assert not code_matches("ABCD-EFGJ", salt, stored)
+    stored = participant_hash(key.stretch("ABCD-EFGH"), salt)
+    assert hash_matches(key.stretch("abcd efgh"), salt, stored)
+    assert not hash_matches(key.stretch("ABCD-EFGJ"), salt, stored)
+    assert not hash_matches(key.stretch("ABCD-EFGH"), new_salt(), stored)  # salted
+
+
+def test_a_new_study_uses_the_real_cost(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("engine.study.codes.SCRYPT_N", SCRYPT_N)
+    study = Study.create(tmp_path / "s", small_settings())
+    key = read_participants(study.folder / "participants.json").code_key
+    assert (key.n, key.r, key.p) == (2**13, 8, 1)
+    new = study.add_participants(1)[0]
+    assert study.check_code(new.code).participant == new.participant
 
 
 def test_check_code_finds_its_participant_and_nothing_else(study: Study) -> None:
