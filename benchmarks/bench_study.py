@@ -103,17 +103,20 @@ def main() -> None:
         synthesise(root / "big", root / "pilot", 200)
         big = Study.open(root / "big")
         floor = best_of(lambda: study_tables(big.sessions_dir), repeat=2)
+        serial = best_of(lambda: Study.open(root / "big").status(workers=1), repeat=2)
         status = best_of(lambda: Study.open(root / "big").status(), repeat=2)
         report = best_of(lambda: write_report(Study.open(root / "big"), root / "report"), repeat=2)
         print_table(
             "200 participants, 3 rounds each (sessions copied from the pilot)",
             ["what", "s", "/ study_tables", "target s", "verdict"],
             [
-                ["export study_tables (the floor)", floor, 1.0, "-", "-"],
-                ["study status", status, status / floor, 5.0, verdict(status <= 5.0)],
+                ["export study_tables (the floor: every file read once)", floor, 1.0, "-", "-"],
+                ["study status, 1 process", serial, serial / floor, "-", "-"],
+                ["study status (2 workers)", status, status / floor, 5.0, verdict(status <= 5.0)],
                 ["study report", report, report / floor, 5.0, verdict(report <= 5.0)],
             ],
         )
+        print(f"one session file read and validated: {floor / 200 * 1000:.0f} ms")
         door = time_door(root / "big")
         print_table(
             "study join's engine part at 200 participants (check_code, consent, open session)",

@@ -40,6 +40,8 @@ SCRYPT_P = 1
 """scrypt's parallelism."""
 SALT_BYTES = 16
 """Length of a salt."""
+MAX_TYPED = 64
+"""Characters of a typed code that are hashed (a code has 8; a pasted book costs no more)."""
 
 
 class CodeKey(BaseModel):
@@ -65,7 +67,7 @@ class CodeKey(BaseModel):
     def stretch(self, typed: str) -> bytes:
         """The code (any typed form: it is normalised) stretched by scrypt, 32 bytes."""
         return hashlib.scrypt(
-            normalise_code(typed).encode("utf-8"),
+            normalise_code(typed)[:MAX_TYPED].encode("utf-8"),
             salt=bytes.fromhex(self.salt),
             n=self.n,
             r=self.r,

@@ -14,6 +14,7 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from engine.demonstrations import now_iso
 from engine.loop.intervals import Interval, bootstrap_interval
@@ -23,7 +24,9 @@ from engine.study.report_data import (
     EXPLANATION_QUESTIONS,
     NEEDED_SHARE,
     ReportData,
+    StoredPolicies,
     report_data,
+    stored_policies,
 )
 from engine.study.report_figures import write_figures
 from engine.study.study import Study
@@ -237,6 +240,31 @@ def _interview(data: ReportData) -> list[str]:
     return lines
 
 
+PARALLEL_FROM = 40
+"""Participants from which the export's pass runs in a second process beside this one's."""
+
+
+def _read_sessions(study: Study, study_tables: Any) -> tuple[Any, StoredPolicies]:
+    """The export's tables and the stored policies: two passes over the session files.
+
+    Reading a file is most of a report's time; on a large study the export's pass runs in a
+    forked process while this one reads the policies (where fork exists).
+    """
+    import multiprocessing
+
+    if (
+        len(study.participants()) < PARALLEL_FROM
+        or "fork" not in multiprocessing.get_all_start_methods()
+    ):
+        return study_tables(study.sessions_dir), stored_policies(study)
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
+        future = pool.submit(study_tables, study.sessions_dir)
+        policies = stored_policies(study)
+        return future.result(), policies
+
+
 def write_report(study: Study, out: Path) -> ReportFiles:
     """Write the report of `study` into the folder `out` (made if need be; files replaced).
 
@@ -249,8 +277,8 @@ def write_report(study: Study, out: Path) -> ReportFiles:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise StudyError(f"cannot be made ({error.strerror or error})", path=out) from error
-    tables = study_tables(study.sessions_dir)
-    data = report_data(study, tables)
+    tables, policies = _read_sessions(study, study_tables)
+    data = report_data(study, tables, policies)
     # The export refuses to replace an earlier export unless told (where it can be told):
     # a report is written again on every run.
     options = {"force": True} if "force" in inspect.signature(write_tables).parameters else {}

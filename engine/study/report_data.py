@@ -191,9 +191,13 @@ class ReportData:
         }
 
 
+StoredPolicies = dict[str, "tuple[dict[str, Any], list[tuple[int, list[list[int]]]]] | str"]
+"""Per participant id: the world settings and each round's (index, policy), or why not."""
+
+
 def _policies(path: Any) -> tuple[dict[str, Any], list[tuple[int, list[list[int]]]]]:
     """The world settings and each round's (index, policy) of a session file that the
-    export's pass has just read and validated (so plain JSON is enough here)."""
+    export's pass reads and validates too (its verdict decides; plain JSON is enough here)."""
     raw = json.loads(read_limited(path, MAX_SESSION_FILE_BYTES).decode("utf-8"))
     rounds = [
         (int(record["index"]), record["policy"])
@@ -203,12 +207,31 @@ def _policies(path: Any) -> tuple[dict[str, Any], list[tuple[int, list[list[int]
     return raw["world"], rounds
 
 
-def report_data(study: Study, tables: StudyTables) -> ReportData:
+def stored_policies(study: Study) -> StoredPolicies:
+    """Every participant's stored policies (participants without a file are absent)."""
+    out: StoredPolicies = {}
+    for participant in study.participants():
+        path = study.sessions_dir / f"{participant.id}.json"
+        if participant.consent == "declined" or not path.exists():
+            continue
+        try:
+            out[participant.id] = _policies(path)
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
+            out[participant.id] = safe_line(str(error)) or type(error).__name__
+    return out
+
+
+def report_data(
+    study: Study, tables: StudyTables, policies: StoredPolicies | None = None
+) -> ReportData:
     """The report's numbers for `study`, from the export's `tables` of its sessions folder
-    (their rows and the files they skipped) and each readable session's stored policies."""
+    (their rows and the files they skipped) and each readable session's stored policies
+    (`stored_policies`, read now if not given)."""
     from engine.session.models import WorldSettings
     from engine.study.exact_rates import exact_win_rates, optimal_win_rate
 
+    if policies is None:
+        policies = stored_policies(study)
     settings = study.settings
     config = settings.world.to_config()
     data = ReportData(settings.title, settings.conditions, optimal_win_rate(config))
@@ -222,12 +245,12 @@ def report_data(study: Study, tables: StudyTables) -> ReportData:
     answers: dict[str, dict[str, str]] = {}
     for row in tables.interview:
         answers.setdefault(str(row["session_id"]), {})[str(row["question"])] = str(row["answer"])
-    data.interview = [row for row in tables.interview]
+    data.interview = list(tables.interview)
     known = set()
     for participant in study.participants():
-        known.add(f"{participant.id}.json")
         name = f"{participant.id}.json"
-        path = study.sessions_dir / name
+        known.add(name)
+        stored = policies.get(participant.id)
         if participant.consent == "declined":
             data.left_out.append(LeftOut(participant.id, "declined the consent"))
             continue
@@ -235,22 +258,24 @@ def report_data(study: Study, tables: StudyTables) -> ReportData:
             reason = safe_line(skipped[name])
             data.left_out.append(LeftOut(participant.id, f"unreadable session file: {reason}"))
             continue
-        if not path.exists():
+        if stored is None:
             data.left_out.append(LeftOut(participant.id, "has not started"))
             continue
         try:
-            world, policies = _policies(path)
+            if isinstance(stored, str):
+                raise ValueError(stored)
+            world, found = stored
             world_config = WorldSettings.model_validate(world).to_config()
-        except (OSError, ValueError, KeyError, TypeError) as error:
+        except ValueError as error:
             data.left_out.append(
                 LeftOut(participant.id, f"unreadable session file: {safe_line(str(error))}")
             )
             continue
-        if not policies:
+        if not found:
             data.left_out.append(LeftOut(participant.id, "no round trained yet"))
             continue
-        rates = exact_win_rates(world_config, [np.asarray(p) for _, p in policies])
-        win_rates = {index: rate for (index, _), rate in zip(policies, rates, strict=True)}
+        rates = exact_win_rates(world_config, [np.asarray(p) for _, p in found])
+        win_rates = {index: rate for (index, _), rate in zip(found, rates, strict=True)}
         data.participants.append(
             _participant(participant, win_rates, rows, games, answers, data.optimum)
         )

@@ -84,11 +84,51 @@ def _iso(timestamp: float | None) -> str | None:
     return datetime.fromtimestamp(timestamp, UTC).replace(microsecond=0).isoformat()
 
 
-def study_status(study: Study) -> list[ParticipantStatus]:
-    """Every participant's status, in the order added (one bad file never stops it)."""
+PARALLEL_FROM = 40
+"""Participants from which `study_status` reads the session files in worker processes."""
+
+
+def study_status(study: Study, *, workers: int = 2) -> list[ParticipantStatus]:
+    """Every participant's status, in the order added (one bad file never stops it).
+
+    Reading and validating a session file is most of the time (tens of ms for a file of
+    three rounds), so a large study's files are read by `workers` processes
+    (`engine.loop.parallel`), each taking every `workers`-th participant.
+    """
+    participants = study.participants()
+    if workers < 2 or len(participants) < PARALLEL_FROM:
+        return statuses_of(study, [p.id for p in participants])
+    from engine.loop.parallel import run_in_processes
+
+    ids = [p.id for p in participants]
+    jobs = [(str(study.folder), ids[start::workers]) for start in range(workers)]
+    parts = run_in_processes(status_job, jobs, workers, None)
+    by_id = {row.id: row for part in parts for row in part}
+    return [by_id[i] for i in ids]
+
+
+def status_job(
+    folder: str,
+    ids: list[str],
+    progress: Any = None,
+    should_stop: Any = None,
+) -> list[ParticipantStatus]:
+    """A worker's share of `study_status`: the statuses of these participants."""
+    from pathlib import Path
+
+    from engine.study.study import Study
+
+    return statuses_of(Study.open(Path(folder)), ids)
+
+
+def statuses_of(study: Study, ids: list[str]) -> list[ParticipantStatus]:
+    """The statuses of the participants `ids` (read from their files now)."""
     out = []
     store = study.store
+    wanted = set(ids)
     for participant in study.participants():
+        if participant.id not in wanted:
+            continue
         path = store.path_for(participant.id)
         if not (path.exists() or path.is_symlink()):
             out.append(participant_status(study, participant, None, None))

@@ -335,11 +335,12 @@ class Study:
             return 0
         return max(0, self.settings.max_rounds - status.round)
 
-    def status(self) -> list[ParticipantStatus]:
-        """Where every participant stands (`engine.study.status`)."""
+    def status(self, *, workers: int = 2) -> list[ParticipantStatus]:
+        """Where every participant stands (`engine.study.status`; a large study's files
+        are read by `workers` processes)."""
         from engine.study.status import study_status
 
-        return study_status(self)
+        return study_status(self, workers=workers)
 
     # -- files --------------------------------------------------------------------------------
 
