@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import subprocess
 import tomllib
@@ -183,27 +184,37 @@ def test_a_corrupt_study_file_is_named_and_never_overwritten(
     assert path.read_bytes() == content
 
 
-def test_a_full_disk_while_adding_leaves_the_participants_file_as_it_was(study: Study) -> None:
-    import errno
-
+@pytest.mark.parametrize(
+    ("code", "words"),
+    [(errno.ENOSPC, "disk is full"), (errno.EROFS, "read-only"), (errno.EACCES, "Permission")],
+)
+def test_a_full_or_read_only_folder_leaves_every_file_as_it_was(
+    study: Study, code: int, words: str
+) -> None:
     from engine.session.storage import Storage
 
-    study.add_participants(2)
-    before = (study.folder / "participants.json").read_bytes()
+    new = study.add_participants(2)[0]
+    before = {p.name: p.read_bytes() for p in study.folder.iterdir() if p.is_file()}
 
-    class Full(Storage):
+    class Refusing(Storage):
         def write_new(self, path: Path, data: bytes) -> None:
-            raise OSError(errno.ENOSPC, "No space left on device", str(path))
+            raise OSError(code, os.strerror(code), str(path))
 
-    full = Study.open(study.folder, storage=Full())
-    with pytest.raises(StudyError, match="disk is full"):
-        full.add_participants(3)
-    assert (study.folder / "participants.json").read_bytes() == before
-    # At the door, the participant reads plain words; the count was not written, so the code
-    # was not checked at all.
-    with pytest.raises(StudyError) as raised:
-        full.check_code("ABCD-EFGH")
-    assert "tell the researcher" in str(raised.value)
+    refusing = Study.open(study.folder, storage=Refusing())
+    with pytest.raises(StudyError, match=words):
+        refusing.add_participants(3)
+    # At the door, the participant reads plain words; the count could not be written, so
+    # the code was not checked at all (not even the right one), and consent is not stored.
+    for attempt in (
+        lambda: refusing.check_code(new.code),
+        lambda: refusing.record_consent(new.participant.id, True),
+    ):
+        with pytest.raises(StudyError) as raised:
+            attempt()
+        assert "tell the researcher" in str(raised.value) and "/" not in str(raised.value)
+    after = {p.name: p.read_bytes() for p in study.folder.iterdir() if p.is_file()}
+    assert {k: v for k, v in after.items() if k != "study.log"} == before
+    assert words.lower() in (study.folder / "study.log").read_text().lower()
 
 
 def test_two_adds_at_once_lose_nobody(tmp_path: Path) -> None:
