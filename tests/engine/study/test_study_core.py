@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import subprocess
 import tomllib
@@ -11,7 +12,15 @@ import pytest
 from study_helpers import small_settings
 
 from engine.study import Study, StudyError, StudySettings, normalise_code
-from engine.study.codes import CODE_ALPHABET, code_matches, hash_code, new_salt
+from engine.study.codes import (
+    CODE_ALPHABET,
+    SCRYPT_N,
+    CodeKey,
+    hash_matches,
+    new_salt,
+    participant_hash,
+)
+from engine.study.participants import read_participants
 from engine.study.settings import settings_toml
 
 
@@ -81,10 +90,21 @@ def test_codes_look_right_and_only_their_hash_is_stored(study: Study) -> None:
 def test_normalise_code_ignores_case_spaces_and_dashes() -> None:
     assert normalise_code(" abcd - efgh ") == "ABCDEFGH"
     assert normalise_code("ab cd\tef–gh") == "ABCDEFGH"
+    key = CodeKey(salt=new_salt(), n=16, r=8, p=1)
     salt = new_salt()
-    stored = hash_code("ABCD-EFGH", salt)
-    assert code_matches("abcdefgh", salt, stored)
-    assert not code_matches("ABCD-EFGJ", salt, stored)
+    stored = participant_hash(key.stretch("ABCD-EFGH"), salt)
+    assert hash_matches(key.stretch("abcd efgh"), salt, stored)
+    assert not hash_matches(key.stretch("ABCD-EFGJ"), salt, stored)
+    assert not hash_matches(key.stretch("ABCD-EFGH"), new_salt(), stored)  # salted
+
+
+def test_a_new_study_uses_the_real_cost(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("engine.study.codes.SCRYPT_N", SCRYPT_N)
+    study = Study.create(tmp_path / "s", small_settings())
+    key = read_participants(study.folder / "participants.json").code_key
+    assert (key.n, key.r, key.p) == (2**13, 8, 1)
+    new = study.add_participants(1)[0]
+    assert study.check_code(new.code).participant == new.participant
 
 
 def test_check_code_finds_its_participant_and_nothing_else(study: Study) -> None:
@@ -164,27 +184,37 @@ def test_a_corrupt_study_file_is_named_and_never_overwritten(
     assert path.read_bytes() == content
 
 
-def test_a_full_disk_while_adding_leaves_the_participants_file_as_it_was(study: Study) -> None:
-    import errno
-
+@pytest.mark.parametrize(
+    ("code", "words"),
+    [(errno.ENOSPC, "disk is full"), (errno.EROFS, "read-only"), (errno.EACCES, "Permission")],
+)
+def test_a_full_or_read_only_folder_leaves_every_file_as_it_was(
+    study: Study, code: int, words: str
+) -> None:
     from engine.session.storage import Storage
 
-    study.add_participants(2)
-    before = (study.folder / "participants.json").read_bytes()
+    new = study.add_participants(2)[0]
+    before = {p.name: p.read_bytes() for p in study.folder.iterdir() if p.is_file()}
 
-    class Full(Storage):
+    class Refusing(Storage):
         def write_new(self, path: Path, data: bytes) -> None:
-            raise OSError(errno.ENOSPC, "No space left on device", str(path))
+            raise OSError(code, os.strerror(code), str(path))
 
-    full = Study.open(study.folder, storage=Full())
-    with pytest.raises(StudyError, match="disk is full"):
-        full.add_participants(3)
-    assert (study.folder / "participants.json").read_bytes() == before
-    # At the door, the participant reads plain words; the count was not written, so the code
-    # was not checked at all.
-    with pytest.raises(StudyError) as raised:
-        full.check_code("ABCD-EFGH")
-    assert "tell the researcher" in str(raised.value)
+    refusing = Study.open(study.folder, storage=Refusing())
+    with pytest.raises(StudyError, match=words):
+        refusing.add_participants(3)
+    # At the door, the participant reads plain words; the count could not be written, so
+    # the code was not checked at all (not even the right one), and consent is not stored.
+    for attempt in (
+        lambda: refusing.check_code(new.code),
+        lambda: refusing.record_consent(new.participant.id, True),
+    ):
+        with pytest.raises(StudyError) as raised:
+            attempt()
+        assert "tell the researcher" in str(raised.value) and "/" not in str(raised.value)
+    after = {p.name: p.read_bytes() for p in study.folder.iterdir() if p.is_file()}
+    assert {k: v for k, v in after.items() if k != "study.log"} == before
+    assert words.lower() in (study.folder / "study.log").read_text().lower()
 
 
 def test_two_adds_at_once_lose_nobody(tmp_path: Path) -> None:
@@ -201,3 +231,12 @@ def test_two_adds_at_once_lose_nobody(tmp_path: Path) -> None:
     assert [run.wait(timeout=120) for run in runs] == [0, 0]
     ids = [p.id for p in study.participants()]
     assert ids == [f"P{n:03d}" for n in range(1, 13)]
+
+
+def test_hostile_consent_text_is_kept_as_text_without_controls(study: Study) -> None:
+    hostile = "# Consent\n\x1b]0;owned\x07Read \x1b[2Jthis\u202e. [x](http://e) <b>\xff</b>\r\nok"
+    (study.folder / "consent.md").write_bytes(hostile.encode("utf-8") + b"\xff")
+    text = study.consent_text()
+    assert "\x1b" not in text and "\x07" not in text and "\u202e" not in text
+    assert "[x](http://e) <b>" in text  # the markdown as written: the door shows it as text
+    assert text.endswith("ok\ufffd")
