@@ -111,6 +111,8 @@ class StudyAppService(AppService):
     def __init__(self, argv: list[str], **kwargs: object) -> None:
         super().__init__(" ".join(argv), **kwargs)  # type: ignore[arg-type]
         self.argv = argv
+        self.drawn = False
+        """The app has sent its first frame (before that, a quit would not be read)."""
 
     async def _open_app_process(self, width: int = 80, height: int = 24) -> asyncio.subprocess.Process:
         """Start the app without a shell, in a process group of its own."""
@@ -134,14 +136,24 @@ class StudyAppService(AppService):
         """The app's process id (None before it starts)."""
         return None if self._process is None else self._process.pid
 
+    async def on_data(self, payload: bytes) -> None:
+        """A frame for the page (the app is up)."""
+        self.drawn = True
+        await super().on_data(payload)
+
     async def stop(self) -> None:
-        """Ask the app to quit; SIGHUP after `QUIT_GRACE`, SIGKILL after another; wait for it."""
+        """Ask the app to quit; SIGHUP after `QUIT_GRACE` (at once if it has not drawn yet: a
+        tab closed as it opened), SIGKILL after another; wait for it."""
         task, self._task = self._task, None
         process = self._process
         if task is None or process is None:
             return
-        with contextlib.suppress(Exception):
-            await asyncio.wait_for(self.send_meta({"type": "quit"}), QUIT_GRACE)
+        if self.drawn:
+            with contextlib.suppress(Exception):
+                await asyncio.wait_for(self.send_meta({"type": "quit"}), QUIT_GRACE)
+        else:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(process.pid, signal.SIGHUP)
         for sig in (signal.SIGHUP, signal.SIGKILL):
             try:
                 await asyncio.wait_for(process.wait(), QUIT_GRACE)

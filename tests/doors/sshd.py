@@ -158,11 +158,13 @@ class Sshd:
                 self.process.kill()
                 self.process.wait()
 
-    def ssh_argv(self, *command: str) -> list[str]:
-        """`ssh -tt` to the study account, no config of the machine's, no known-hosts file."""
+    def ssh_argv(self, *command: str, options: tuple[str, ...] = ()) -> list[str]:
+        """`ssh -tt` to the study account, no config of the machine's, no known-hosts file;
+        `options` are more `-o` settings."""
         return [
             SSH,
             "-tt",
+            *(part for option in options for part in ("-o", option)),
             "-F",
             "/dev/null",
             "-i",
@@ -184,12 +186,18 @@ class Sshd:
         ]
 
     def login(
-        self, *command: str, columns: int = 80, lines: int = 24, env: dict[str, str] | None = None
+        self,
+        *command: str,
+        columns: int = 80,
+        lines: int = 24,
+        env: dict[str, str] | None = None,
+        options: tuple[str, ...] = (),
     ) -> Login:
-        """An `ssh -tt` login through a pty of `columns` x `lines`."""
+        """An `ssh -tt` login through a pty of `columns` x `lines`; the client's environment
+        is PATH, TERM (xterm-256color unless `env` says) and `env` (default: LANG=C.UTF-8)."""
         base = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "TERM": "xterm-256color"}
         base.update({"LANG": "C.UTF-8"} if env is None else env)
-        argv = self.ssh_argv(*command)
+        argv = self.ssh_argv(*command, options=options)
         child = pexpect.spawn(argv[0], argv[1:], dimensions=(lines, columns), env=base)
         return Login(child, Screen(columns, lines))
 

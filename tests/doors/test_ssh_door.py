@@ -1,0 +1,94 @@
+"""The SSH door against a real OpenSSH sshd (issue 26): the README's `Match User` block, a
+participant's code, consent and a game over `ssh -tt`, a dropped connection, resume, and the
+account's limits (no command, no shell, no environment but TERM and LANG).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.doors.conftest import DoorStudy
+from tests.doors.processes import environment_of, processes_naming, wait_for_no_processes
+from tests.doors.sshd import Sshd
+from tests.doors.steps import ASK_CODE, CONSENT, GAME, TOO_SMALL, enter_code, play_one_game
+from tests.doors.terminal import ARROWS, ENTER
+
+CTRL_Q = "\x11"
+
+
+def join_pids(study: DoorStudy) -> list[int]:
+    """The `study join` processes sshd started for `study`."""
+    return [pid for pid, command in processes_naming(str(study.folder)) if "join" in command]
+
+
+def test_code_consent_game_then_a_drop_then_resume(ssh_server: Sshd, door_study: DoorStudy):
+    """A whole visit: code, consent, a game; the line drops mid-game (the ssh client is
+    killed); the door saves and leaves; logging in again resumes after the finished game."""
+    login = ssh_server.login()
+    enter_code(login, door_study.codes["P001"], ENTER)
+    login.wait_for(CONSENT, timeout=30)
+    login.send(ENTER)
+    play_one_game(login, ARROWS.__getitem__, finished_games=0)
+    login.send(" ")  # the next game
+    login.wait_for(f"{GAME} 2 of")
+    login.send(ARROWS["right"])  # a step into game 2, then the line drops
+    login.drop()
+    left = wait_for_no_processes(f"join {door_study.folder}", 30)
+    assert not left, f"the door outlived the dropped connection: {left}"
+    assert door_study.games("P001") == 1
+
+    again = ssh_server.login()
+    enter_code(again, door_study.codes["P001"], ENTER)
+    again.wait_for(f"{GAME} 2 of", timeout=30)  # consent given before: straight to game 2
+    again.send(CTRL_Q)
+    again.wait_closed()
+    assert door_study.games("P001") == 1
+
+
+def test_a_command_asked_for_runs_the_door_instead(
+    ssh_server: Sshd, door_study: DoorStudy, tmp_path
+):
+    """`ssh host CMD` runs `study join`, never CMD; a variable the client sends (SendEnv,
+    SetEnv) does not reach the door: only TERM and LANG do."""
+    marker = tmp_path / "ran"
+    login = ssh_server.login(
+        "touch",
+        str(marker),
+        env={"LANG": "C.UTF-8", "LC_ALL": "C.UTF-8", "WUMPUS_PROBE": "from-the-client"},
+        options=("SendEnv=WUMPUS_PROBE LC_ALL", "SetEnv=WUMPUS_SET=1"),
+    )
+    login.wait_for(ASK_CODE, timeout=40)
+    assert not marker.exists()
+    pids = join_pids(door_study)
+    assert len(pids) == 1
+    environment = environment_of(pids[0])
+    assert "WUMPUS_PROBE" not in environment and "WUMPUS_SET" not in environment
+    assert "LC_ALL" not in environment
+    assert environment["TERM"] == "xterm-256color" and environment["LANG"] == "C.UTF-8"
+    assert environment["SSH_ORIGINAL_COMMAND"] == f"touch {marker}"  # asked, never run
+    login.send(CTRL_Q)
+    login.wait_closed()
+    assert not marker.exists()
+
+
+@pytest.mark.parametrize(
+    "env",
+    [{"TERM": "dumb", "LANG": "C.UTF-8"}, {"TERM": "xterm"}],
+    ids=["TERM=dumb", "no-locale"],
+)
+def test_a_dumb_terminal_or_no_locale_still_shows_the_door(
+    ssh_server: Sshd, door_study: DoorStudy, env
+):
+    """TERM=dumb, or no LANG at all on either side: the code screen still reads."""
+    login = ssh_server.login(env=env)
+    login.wait_for(ASK_CODE, timeout=40)
+    login.send(CTRL_Q)
+    login.wait_closed()
+
+
+def test_a_tiny_window_is_asked_to_grow(ssh_server: Sshd, door_study: DoorStudy):
+    """A 40x12 terminal gets the too-small screen, not a squeezed door."""
+    login = ssh_server.login(columns=40, lines=12)
+    login.wait_for(TOO_SMALL, timeout=40)
+    login.drop()
+    assert not wait_for_no_processes(f"join {door_study.folder}", 30)
