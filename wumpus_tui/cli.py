@@ -206,6 +206,9 @@ def build_parser() -> argparse.ArgumentParser:
     from wumpus_tui.cli_export import add_export_parser  # argparse only, like this file
 
     _add_sessions_dir(add_export_parser(commands), top=False)
+    from wumpus_tui.cli_study import add_study_parser
+
+    add_study_parser(commands)
     return parser
 
 
@@ -262,6 +265,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from wumpus_tui.cli_commands import run_sessions_command
 
             return run_sessions_command(args)
+        if args.command == "study":
+            from wumpus_tui.cli_study import run_study_command
+
+            return run_study_command(args)
         if args.command == "export":
             from wumpus_tui.cli_export import run_export_command
 
