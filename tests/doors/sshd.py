@@ -181,6 +181,8 @@ class Sshd:
             "IdentitiesOnly=yes",
             "-o",
             "LogLevel=ERROR",
+            "-o",
+            "SendEnv=LANG LC_*",  # as Debian's ssh_config sends them
             f"{self.user}@127.0.0.1",
             *command,
         ]

@@ -55,7 +55,7 @@ def test_a_command_asked_for_runs_the_door_instead(
         "touch",
         str(marker),
         env={"LANG": "C.UTF-8", "LC_ALL": "C.UTF-8", "WUMPUS_PROBE": "from-the-client"},
-        options=("SendEnv=WUMPUS_PROBE LC_ALL", "SetEnv=WUMPUS_SET=1"),
+        options=("SendEnv=WUMPUS_PROBE", "SetEnv=WUMPUS_SET=1"),
     )
     login.wait_for(ASK_CODE, timeout=40)
     assert not marker.exists()
@@ -69,6 +69,7 @@ def test_a_command_asked_for_runs_the_door_instead(
     login.send(CTRL_Q)
     login.wait_closed()
     assert not marker.exists()
+    assert not wait_for_no_processes(f"join {door_study.folder}", 30)
 
 
 @pytest.mark.parametrize(
@@ -82,13 +83,11 @@ def test_a_dumb_terminal_or_no_locale_still_shows_the_door(
     """TERM=dumb, or no LANG at all on either side: the code screen still reads."""
     login = ssh_server.login(env=env)
     login.wait_for(ASK_CODE, timeout=40)
-    login.send(CTRL_Q)
-    login.wait_closed()
+    login.drop()  # the module's fixture checks that the door left
 
 
 def test_a_tiny_window_is_asked_to_grow(ssh_server: Sshd, door_study: DoorStudy):
     """A 40x12 terminal gets the too-small screen, not a squeezed door."""
     login = ssh_server.login(columns=40, lines=12)
     login.wait_for(TOO_SMALL, timeout=40)
-    login.drop()
-    assert not wait_for_no_processes(f"join {door_study.folder}", 30)
+    login.drop()  # the module's fixture checks that the door left
