@@ -7,6 +7,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Protocol
 
+from tests.doors.terminal import Screen, wait_until
+
 ASK_CODE = "the code you were given"
 """On the code screen (study join)."""
 CONSENT = "Before you start"
@@ -24,12 +26,47 @@ MOVES = ("right", "down", "down", "right", "down", "right", "up", "left")
 repeated until the game is over."""
 
 
+WRONG = "does not open a session"
+"""The study's words for a wrong code."""
+PLACEHOLDER = "your code"
+"""The empty code field's placeholder (gone while the field holds typed characters)."""
+MASK = "•"
+"""The code field shows one of these per typed character."""
+
+
 class Door(Protocol):
-    """A participant's end of a door: keys in, words waited for."""
+    """A participant's end of a door: keys in, words waited for, the screen."""
+
+    screen: Screen
 
     def send(self, keys: str) -> None: ...
 
+    def pump(self) -> None: ...
+
     def wait_for(self, *words: str, timeout: float = 20.0) -> None: ...
+
+
+def try_wrong_code(door: Door, code: str, enter: str, timeout: float = 30.0) -> str:
+    """Type a code that opens nothing and wait for the door's answer: "wrong" (the field is
+    emptied again) or "wait" (the study's shared wait). Keys typed while a code is being
+    checked are cleared with the field, so each try waits for the answer, as a person does.
+    """
+    door.wait_for(ASK_CODE, timeout=40)
+    door.send(code)
+    door.wait_for(MASK * 3)
+    door.send(enter)
+    answer: list[str] = []
+
+    def answered() -> bool:
+        flat = door.screen.flat().lower()
+        if WAIT.lower() in flat:
+            answer.append("wait")
+        elif WRONG in flat and PLACEHOLDER in flat and MASK not in flat:
+            answer.append("wrong")
+        return bool(answer)
+
+    wait_until(door.pump, answered, timeout, lambda: door.screen.text)
+    return answer[0]
 
 
 def enter_code(door: Door, code: str, enter: str) -> None:

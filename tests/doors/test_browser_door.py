@@ -76,9 +76,7 @@ def test_a_participant_plays_in_the_browser(
     assert door_study.games("P002") == 1  # the finished game is kept
 
 
-def test_past_the_cap_a_tab_is_told_to_come_back(
-    web_server: Served, driver, door_study: DoorStudy
-):
+def test_past_the_cap_a_tab_is_told_to_come_back(web_server: Served, driver, door_study: DoorStudy):
     """With two tabs open (the cap), a third gets the busy page in plain words and starts no
     process; once a tab closes, a new one gets the door again."""
     first = Tab.open(driver, web_server.url)

@@ -1,0 +1,76 @@
+"""A tab at the protocol level: a websocket client speaking textual-serve's page protocol.
+
+Why besides Chromium: a hostile participant is not bound to the page (a script can paste a
+megabyte, send a thousand keys a second, open and close a hundred tabs), and a plain client
+makes those tests quick; what the app draws is read into the same pyte screen.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+
+from websockets.exceptions import ConnectionClosed
+from websockets.sync.client import ClientConnection, connect
+
+from tests.doors.terminal import Screen, has_words, wait_until
+
+
+class WsTab:
+    """One open tab on `port`: `send` keys, `wait_for` words, `close`."""
+
+    def __init__(self, port: int, columns: int = 100, lines: int = 30) -> None:
+        self.screen = Screen(columns, lines)
+        self._connection = connect(
+            f"ws://127.0.0.1:{port}/ws?width={columns}&height={lines}",
+            origin=f"http://127.0.0.1:{port}",
+            max_size=None,
+            open_timeout=20,
+        )
+        self.socket: ClientConnection = self._connection.__enter__()
+        self.closed = False
+
+    def pump(self) -> None:
+        """Feed every frame that has arrived to the screen."""
+        while not self.closed:
+            try:
+                message = self.socket.recv(timeout=0)
+            except TimeoutError:
+                return
+            except ConnectionClosed:
+                self.closed = True
+                return
+            if isinstance(message, bytes):
+                self.screen.feed(message)
+
+    def frames_within(self, seconds: float) -> int:
+        """Binary frames received within `seconds` (0 for a tab whose app stopped)."""
+        count = 0
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline and not self.closed:
+            try:
+                message = self.socket.recv(timeout=max(0.0, deadline - time.monotonic()))
+            except TimeoutError:
+                break
+            except ConnectionClosed:
+                self.closed = True
+                break
+            if isinstance(message, bytes):
+                self.screen.feed(message)
+                count += 1
+        return count
+
+    def wait_for(self, *words: str, timeout: float = 20.0) -> None:
+        """Until every one of `words` is on the screen."""
+        wait_until(
+            self.pump, lambda: has_words(self.screen, *words), timeout, lambda: self.screen.text
+        )
+
+    def send(self, keys: str) -> None:
+        """Keys as the page sends them (one `stdin` message)."""
+        self.socket.send(json.dumps(["stdin", keys]))
+
+    def close(self) -> None:
+        """Close the tab's websocket."""
+        self._connection.__exit__(None, None, None)
+        self.closed = True
