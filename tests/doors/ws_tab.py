@@ -43,22 +43,25 @@ class WsTab:
             if isinstance(message, bytes):
                 self.screen.feed(message)
 
-    def frames_within(self, seconds: float) -> int:
-        """Binary frames received within `seconds` (0 for a tab whose app stopped)."""
-        count = 0
-        deadline = time.monotonic() + seconds
-        while time.monotonic() < deadline and not self.closed:
+    def next_frame(self, timeout: float) -> bool:
+        """Wait up to `timeout` seconds for the next frame (fed to the screen); True if one
+        came."""
+        deadline = time.monotonic() + timeout
+        while not self.closed:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return False
             try:
-                message = self.socket.recv(timeout=max(0.0, deadline - time.monotonic()))
+                message = self.socket.recv(timeout=left)
             except TimeoutError:
-                break
+                return False
             except ConnectionClosed:
                 self.closed = True
-                break
+                return False
             if isinstance(message, bytes):
                 self.screen.feed(message)
-                count += 1
-        return count
+                return True
+        return False
 
     def wait_for(self, *words: str, timeout: float = 20.0) -> None:
         """Until every one of `words` is on the screen."""
