@@ -13,9 +13,9 @@ are Textualize's, kept and tested by them; this module only configures them for 
 - only the files in `STATIC_FILES` are served (no folder listing, no download route, nothing
   from the study folder); no cookie is ever set;
 - past `max_participants` open tabs a new tab gets a plain busy page and starts no process;
-- the app is started without a shell (`exec`, its own process group) and a closed tab, or the
-  server's end, ends it: a quit, then SIGHUP (the app saves what is finished), then SIGKILL;
-  the kernel sends SIGHUP to every child if the server itself dies (PR_SET_PDEATHSIG).
+- the app is started without a shell and ended with its tab or the server
+  (`serve_process.py`), and one process is kept warm so a new tab shows the code screen at
+  once.
 """
 
 from __future__ import annotations
@@ -25,8 +25,6 @@ import contextlib
 import html
 import ipaddress
 import logging
-import os
-import signal
 import sys
 from pathlib import Path
 
@@ -34,6 +32,8 @@ import textual_serve
 from aiohttp import WSMsgType, web
 from textual_serve.app_service import AppService
 from textual_serve.server import Server, to_int
+
+from wumpus_tui.serve_process import Spare, StudyAppService, join_argv
 
 log = logging.getLogger("wumpus_tui.study_serve")
 
@@ -76,8 +76,6 @@ MAX_STDIN_MESSAGE = 64 * 1024
 interview answer needs it, and the app never has to digest a megabyte in one event."""
 MAX_WEBSOCKET_MESSAGE = 2 * 1024 * 1024
 """aiohttp closes a websocket that sends more than this in one message (bounded memory)."""
-QUIT_GRACE = 3.0
-"""Seconds the app has to leave after the quit, then again after SIGHUP, before SIGKILL."""
 BUSY_RETRY_SECONDS = 60
 
 
@@ -89,84 +87,6 @@ def is_loopback(host: str) -> bool:
         return ipaddress.ip_address(host).is_loopback
     except ValueError:
         return False
-
-
-def join_argv(folder: Path) -> list[str]:
-    """The participant's door, `wumpus-tui study join DIR`, as an argv (no shell): `-P` keeps
-    the working folder off `sys.path`."""
-    return [sys.executable, "-P", "-m", "wumpus_tui", "study", "join", str(folder)]
-
-
-def _hang_up_with_parent() -> None:
-    """In the child, before exec: SIGHUP when the server dies (Linux), like a dropped line."""
-    with contextlib.suppress(Exception):
-        import ctypes
-
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGHUP)  # PR_SET_PDEATHSIG
-
-
-class StudyAppService(AppService):
-    """One tab's `study join` process: started by exec, stopped within bounded time."""
-
-    def __init__(self, argv: list[str], **kwargs: object) -> None:
-        super().__init__(" ".join(argv), **kwargs)  # type: ignore[arg-type]
-        self.argv = argv
-        self.drawn = False
-        """The app has sent its first frame (before that, a quit would not be read)."""
-
-    async def _open_app_process(self, width: int = 80, height: int = 24) -> asyncio.subprocess.Process:
-        """Start the app without a shell, in a process group of its own."""
-        environment = self._build_environment(width=width, height=height)
-        preexec = _hang_up_with_parent if sys.platform.startswith("linux") else None
-        self._process = process = await asyncio.create_subprocess_exec(
-            *self.argv,
-            stdin=asyncio.subprocess.PIPE,
-            stdout=asyncio.subprocess.PIPE,
-            stderr=asyncio.subprocess.PIPE,
-            env=environment,
-            start_new_session=True,
-            preexec_fn=preexec,
-        )
-        assert process.stdin is not None
-        self._stdin = process.stdin
-        return process
-
-    @property
-    def pid(self) -> int | None:
-        """The app's process id (None before it starts)."""
-        return None if self._process is None else self._process.pid
-
-    async def on_data(self, payload: bytes) -> None:
-        """A frame for the page (the app is up)."""
-        self.drawn = True
-        await super().on_data(payload)
-
-    async def stop(self) -> None:
-        """Ask the app to quit; SIGHUP after `QUIT_GRACE` (at once if it has not drawn yet: a
-        tab closed as it opened), SIGKILL after another; wait for it."""
-        task, self._task = self._task, None
-        process = self._process
-        if task is None or process is None:
-            return
-        if self.drawn:
-            with contextlib.suppress(Exception):
-                await asyncio.wait_for(self.send_meta({"type": "quit"}), QUIT_GRACE)
-        else:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(process.pid, signal.SIGHUP)
-        for sig in (signal.SIGHUP, signal.SIGKILL):
-            try:
-                await asyncio.wait_for(process.wait(), QUIT_GRACE)
-                break
-            except TimeoutError:
-                with contextlib.suppress(ProcessLookupError):
-                    os.killpg(process.pid, sig)
-        await process.wait()
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(process.pid, signal.SIGKILL)  # anything the app left in its group
-        task.cancel()
-        with contextlib.suppress(asyncio.CancelledError, Exception):
-            await task
 
 
 def _page(name: str, **values: str) -> str:
@@ -200,6 +120,7 @@ class StudyServer(Server):
         self.folder = folder
         self.max_participants = max_participants
         self.services: set[StudyAppService] = set()
+        self.spare = Spare(join_argv(folder), self.download_manager)
 
     def initialize_logging(self) -> None:
         """One plain line per event on stderr (never what a participant types)."""
@@ -237,6 +158,7 @@ class StudyServer(Server):
     async def handle_index(self, request: web.Request) -> web.Response:  # type: ignore[override]
         """The study's page, or the busy page when every place is taken."""
         if self.full:
+            log.info("busy page (%d open)", len(self.services))
             return self.busy_response()
         font_size = str(max(0, min(to_int(request.query.get("fontsize", "0"), 0), 64)))
         return web.Response(
@@ -273,7 +195,8 @@ class StudyServer(Server):
         websocket = web.WebSocketResponse(heartbeat=15, max_msg_size=MAX_WEBSOCKET_MESSAGE)
         width = max(1, min(to_int(request.query.get("width", "80"), 80), 500))
         height = max(1, min(to_int(request.query.get("height", "24"), 24), 200))
-        service = StudyAppService(
+        warm = await self.spare.take()
+        service = warm or StudyAppService(
             join_argv(self.folder),
             write_bytes=websocket.send_bytes,
             write_str=websocket.send_str,
@@ -283,7 +206,12 @@ class StudyServer(Server):
         self.services.add(service)
         try:
             await websocket.prepare(request)
-            await service.start(width, height)
+            if warm is not None:
+                await warm.attach(
+                    websocket.send_bytes, websocket.send_str, websocket.close, width, height
+                )
+            else:
+                await service.start(width, height)
             log.info("tab opened (process %s; %d open)", service.pid, len(self.services))
             await self._process_messages(websocket, service)
         except (asyncio.CancelledError, ConnectionError):
@@ -296,7 +224,9 @@ class StudyServer(Server):
                 await websocket.close()
         return websocket
 
-    async def _process_messages(self, websocket: web.WebSocketResponse, app_service: AppService) -> None:  # type: ignore[override]
+    async def _process_messages(
+        self, websocket: web.WebSocketResponse, app_service: AppService
+    ) -> None:  # type: ignore[override]
         """The page's messages: keys (a message over `MAX_STDIN_MESSAGE` dropped), the size,
         ping, focus and blur; anything malformed is ignored."""
         async for message in websocket:
@@ -327,10 +257,13 @@ class StudyServer(Server):
         """Say where the study is served (no banner)."""
         print(f"Serving the study {self.title!r} on {self.public_url}", file=sys.stderr)
         print("Press Ctrl+C to stop.", file=sys.stderr, flush=True)
+        self.spare.refill()
 
     async def on_shutdown(self, app: web.Application) -> None:
         """End every tab's process before the server goes (no process outlives it)."""
-        await asyncio.gather(*(service.stop() for service in list(self.services)))
+        await asyncio.gather(
+            self.spare.close(), *(service.stop() for service in list(self.services))
+        )
 
 
 def run_serve(folder: Path, host: str, port: int, max_participants: int) -> int:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import base64
 import contextlib
 import os
+import re
 import shutil
 import signal
 import socket
@@ -119,6 +120,16 @@ class Served:
         from tests.doors.processes import processes_naming
 
         return [pid for pid, command in processes_naming(str(self.folder)) if " join " in command]
+
+    def logged_pids(self, event: str) -> list[int]:
+        """Process ids the server's log gives for `event` ("tab opened", "tab closed",
+        "spare door started"), in order."""
+        pattern = re.compile(re.escape(event) + r" \(process (\d+)")
+        return [int(found) for found in pattern.findall(self.log.read_text(errors="replace"))]
+
+    def tab_pids(self) -> set[int]:
+        """The processes of the tabs open now, by the server's own account."""
+        return set(self.logged_pids("tab opened")) - set(self.logged_pids("tab closed"))
 
     def stop(self) -> int | None:
         """SIGTERM, as systemd or Ctrl+C would; the exit code."""

@@ -66,13 +66,15 @@ def test_a_participant_plays_in_the_browser(
     assert font >= 20, "text too small for an older adult at 1280x800"
     assert not driver.get_cookies()
     assert driver.execute_script("return document.cookie") == ""
-    before = set(web_server.join_processes())
-    assert len(before) == 1
+    (pid,) = web_server.tab_pids()
     tab.close()
     deadline = time.monotonic() + 15
-    while web_server.join_processes() and time.monotonic() < deadline:
+    while (web_server.tab_pids() or pid in web_server.join_processes()) and (
+        time.monotonic() < deadline
+    ):
         time.sleep(0.1)
-    assert not web_server.join_processes(), "a closed tab's process did not end"
+    assert pid not in web_server.join_processes(), "a closed tab's process did not end"
+    assert not web_server.tab_pids()
     assert door_study.games("P002") == 1  # the finished game is kept
 
 
@@ -83,15 +85,20 @@ def test_past_the_cap_a_tab_is_told_to_come_back(web_server: Served, driver, doo
     second = Tab.open(driver, web_server.url)
     first.wait_for(ASK_CODE, timeout=40)
     second.wait_for(ASK_CODE, timeout=40)
-    assert len(web_server.join_processes()) == 2
+    assert len(web_server.tab_pids()) == 2
+    before = set(web_server.join_processes())
     third = Tab.open(driver, web_server.url)
     words = " ".join(third.page_text().split())
     assert "try again in a minute" in words
-    assert len(web_server.join_processes()) == 2
+    time.sleep(0.5)
+    started = set(web_server.join_processes()) - before
+    # Nothing started for the busy tab: at most the warm spare the second tab's take refilled.
+    assert started <= set(web_server.logged_pids("spare door started"))
+    assert len(web_server.tab_pids()) == 2
     third.close()
     first.close()
     deadline = time.monotonic() + 15
-    while len(web_server.join_processes()) > 1 and time.monotonic() < deadline:
+    while len(web_server.tab_pids()) > 1 and time.monotonic() < deadline:
         time.sleep(0.1)
     again = Tab.open(driver, web_server.url)
     again.wait_for(ASK_CODE, timeout=40)

@@ -28,7 +28,8 @@ from tests.doors.ws_tab import WsTab
 
 @pytest.fixture(scope="module")
 def served(door_study: DoorStudy) -> Iterator[browser.Served]:
-    """`study serve` of this module's study, three tabs at most."""
+    """`study serve` of this module's study, three tabs at most; stopped at the end (SIGTERM)
+    with tabs still open: it exits 0 and no tab's process outlives it."""
     reason = browser.missing()
     if reason:
         pytest.skip(reason)
@@ -106,9 +107,17 @@ def test_nothing_typed_reaches_a_shell(served, ssh_server: Sshd, door_study: Doo
     try:
         tab.wait_for(ASK_CODE, timeout=40)
         children = children_of(served.process.pid)
-        assert len(children) == 1  # this tab's door, started by exec: no shell between
-        assert children[0][1][:3] == [sys.executable, "-P", "-m"]
-        assert children[0][1][3:] == ["wumpus_tui", "study", "join", str(door_study.folder)]
+        assert children  # this tab's door, the warm spare, a closed tab's door leaving
+        for _, argv in children:  # each started by exec: no shell between
+            assert argv == [
+                sys.executable,
+                "-P",
+                "-m",
+                "wumpus_tui",
+                "study",
+                "join",
+                str(door_study.folder),
+            ]
         tab.send(hostile[:38] + ENTER)
         enter_code(login, hostile[:38], ENTER)
         time.sleep(1.0)
@@ -190,10 +199,10 @@ def test_a_websocket_from_another_site_starts_nothing(served):
     """A page elsewhere cannot open a door in this server (the Origin is checked first)."""
     from websockets.sync.client import connect
 
-    before = set(served.join_processes())
+    opened = len(served.logged_pids("tab opened"))
     with pytest.raises(InvalidStatus):
         connect(f"ws://127.0.0.1:{served.port}/ws", origin="http://evil.example", open_timeout=10)
-    assert set(served.join_processes()) == before
+    assert len(served.logged_pids("tab opened")) == opened
 
 
 def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
@@ -231,31 +240,16 @@ def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
         player.send(ARROWS["right"])
         player.wait_for("Steps this game: 1", timeout=20)
         deadline = time.monotonic() + 20
-        while len(served.join_processes()) > 2 and time.monotonic() < deadline:
+        while len(served.join_processes()) > 3 and time.monotonic() < deadline:
             time.sleep(0.1)
-        assert len(served.join_processes()) == 2, "the storm left processes behind"
+        # The two tabs and at most one warm spare: the storm left nothing behind.
+        assert len(served.tab_pids()) == 2, "the storm left tabs open"
+        assert len(served.join_processes()) <= 3, "the storm left processes behind"
         assert sent_in < 10
         assert served.process.poll() is None and not player.closed
-    finally:
+    except BaseException:
         player.close()
         hostile.close()
-
-
-def test_stopping_the_server_ends_every_tab(door_study: DoorStudy, tmp_path):
-    """SIGTERM to `study serve` with two tabs open: the server exits 0 and both tabs'
-    processes end with it."""
-    reason = browser.missing()
-    if reason:
-        pytest.skip(reason)
-    server = browser.Served(door_study.folder, tmp_path / "serve.log", max_participants=2)
-    tabs = [WsTab(server.port), WsTab(server.port)]
-    try:
-        for tab in tabs:
-            tab.wait_for(ASK_CODE, timeout=40)
-        assert len(server.join_processes()) == 2
-    finally:
-        code = server.stop()
-        for tab in tabs:
-            tab.close()
-    assert code == 0
-    assert not server.join_processes()
+        raise
+    # Both tabs stay open: the module's `served` fixture stops the server (SIGTERM) with
+    # them open and checks that it exits 0 and that their processes end with it.

@@ -5,8 +5,6 @@ account's limits (no command, no shell, no environment but TERM and LANG).
 
 from __future__ import annotations
 
-import pytest
-
 from tests.doors.conftest import DoorStudy
 from tests.doors.processes import environment_of, processes_naming, wait_for_no_processes
 from tests.doors.sshd import Sshd
@@ -40,8 +38,7 @@ def test_code_consent_game_then_a_drop_then_resume(ssh_server: Sshd, door_study:
     again = ssh_server.login()
     enter_code(again, door_study.codes["P001"], ENTER)
     again.wait_for(f"{GAME} 2 of", timeout=30)  # consent given before: straight to game 2
-    again.send(CTRL_Q)
-    again.wait_closed()
+    again.drop()  # the module's fixture checks that the door left
     assert door_study.games("P001") == 1
 
 
@@ -72,17 +69,17 @@ def test_a_command_asked_for_runs_the_door_instead(
     assert not wait_for_no_processes(f"join {door_study.folder}", 30)
 
 
-@pytest.mark.parametrize(
-    "env",
-    [{"TERM": "dumb", "LANG": "C.UTF-8"}, {"TERM": "xterm"}],
-    ids=["TERM=dumb", "no-locale"],
-)
-def test_a_dumb_terminal_or_no_locale_still_shows_the_door(
-    ssh_server: Sshd, door_study: DoorStudy, env
+def test_a_dumb_terminal_without_a_locale_still_shows_the_door(
+    ssh_server: Sshd, door_study: DoorStudy
 ):
-    """TERM=dumb, or no LANG at all on either side: the code screen still reads."""
-    login = ssh_server.login(env=env)
+    """TERM=dumb and no LANG on either side (one login for both, to keep the suite quick):
+    the code screen still reads."""
+    login = ssh_server.login(env={"TERM": "dumb"})
     login.wait_for(ASK_CODE, timeout=40)
+    pids = join_pids(door_study)
+    assert pids and all(
+        environment_of(pid)["TERM"] == "dumb" and "LANG" not in environment_of(pid) for pid in pids
+    )
     login.drop()  # the module's fixture checks that the door left
 
 
