@@ -89,6 +89,17 @@ def is_loopback(host: str) -> bool:
         return False
 
 
+def host_warning(host: str) -> str | None:
+    """What the server says when `host` is reachable from other machines (None: loopback)."""
+    if is_loopback(host):
+        return None
+    return (
+        f"Warning: serving on {host}, reachable from other machines, over plain HTTP: "
+        "codes and answers cross the network unencrypted. Put a reverse proxy with TLS "
+        "in front (see the README) or serve on 127.0.0.1."
+    )
+
+
 def _page(name: str, **values: str) -> str:
     """An HTML file of `ASSETS_DIR` with `{{NAME}}` filled in by escaped values."""
     text = (ASSETS_DIR / name).read_text(encoding="utf-8")
@@ -278,13 +289,9 @@ def run_serve(folder: Path, host: str, port: int, max_participants: int) -> int:
         raise ValueError(f"--max-participants must be at least 1, not {max_participants}")
     folder = folder.resolve()
     title = _study_title(folder)
-    if not is_loopback(host):
-        print(
-            f"Warning: serving on {host}, reachable from other machines, over plain HTTP: "
-            "codes and answers cross the network unencrypted. Put a reverse proxy with TLS "
-            "in front (see the README) or serve on 127.0.0.1.",
-            file=sys.stderr,
-        )
+    warning = host_warning(host)
+    if warning is not None:
+        print(warning, file=sys.stderr)
     StudyServer(folder, title, host, port, max_participants).serve()
     return 0
 
