@@ -3,12 +3,14 @@ memory per open tab, and key-to-redraw with eight tabs at once.
 
 Targets: page open to code screen ≤ 2 s and code to first game ≤ 1 s, both warm (the second
 time: the first start pays for the disk cache); key-to-redraw ≤ 50 ms for each of 8 tabs at
-once. The ratio column compares 8 tabs with one tab in the same run. Needs Chromium and its
+once, timed once the tabs' apps are idle (each imports the training stack in a thread after
+its first frame). The ratio column compares 8 tabs with one tab in the same run. Needs Chromium and its
 driver (as tests/doors); without them the page-open row is skipped with the reason.
 """
 
 from __future__ import annotations
 
+import os
 import statistics
 import tempfile
 import threading
@@ -27,6 +29,24 @@ def pss_mb(pid: int) -> float:
         if line.startswith("Pss:"):
             return int(line.split()[1]) / 1024
     return float("nan")
+
+
+def cpu_seconds(pid: int) -> float:
+    """User and system CPU time a process has used."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def wait_idle(pids: list[int], timeout: float = 120.0) -> None:
+    """Until the processes use under 5% of a core for a second: each tab's app imports the
+    training stack in a thread after its first frame, and a participant types for minutes
+    after that, so keys are timed once it is done."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        before = sum(cpu_seconds(pid) for pid in pids)
+        time.sleep(1.0)
+        if sum(cpu_seconds(pid) for pid in pids) - before < 0.05 * len(pids):
+            return
 
 
 def page_open_seconds(url: str) -> float | str:
@@ -127,11 +147,13 @@ def main() -> None:
 
             one = WsTab(served.port)
             one.wait_for(ASK_CODE, timeout=60)
+            wait_idle(sorted(served.tab_pids()))
             single = key_to_redraw([one], KEYS)
             tabs = [one] + [WsTab(served.port) for _ in range(TABS - 1)]
             for tab in tabs:
                 tab.wait_for(ASK_CODE, timeout=120)
-            memory = [pss_mb(pid) for pid in served.join_processes()]
+            wait_idle(sorted(served.tab_pids()))
+            memory = [pss_mb(pid) for pid in served.tab_pids()]
             eight = key_to_redraw(tabs, KEYS)
             for tab in tabs:
                 tab.close()
