@@ -4,8 +4,9 @@ memory per open tab, and key-to-redraw with eight tabs at once.
 Targets: page open to code screen ≤ 2 s and code to first game ≤ 1 s, both warm (the second
 time: the first start pays for the disk cache); key-to-redraw ≤ 50 ms for each of 8 tabs at
 once, timed once the tabs' apps are idle (each imports the training stack in a thread after
-its first frame). The ratio column compares 8 tabs with one tab in the same run. Needs Chromium and its
-driver (as tests/doors); without them the page-open row is skipped with the reason.
+its first frame). The ratio column compares 8 tabs with one tab in the same run. Needs
+Chromium and its driver (as tests/doors); without them the page-open row is skipped with the
+reason.
 """
 
 from __future__ import annotations
