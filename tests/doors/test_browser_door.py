@@ -64,6 +64,15 @@ def test_a_participant_plays_in_the_browser(
     assert size == [1280, 800]
     font = int(driver.execute_script("return document.getElementById('terminal').dataset.fontSize"))
     assert font >= 20, "text too small for an older adult at 1280x800"
+    width, height = driver.execute_script(
+        "const r = document.querySelector('.xterm-screen').getBoundingClientRect();"
+        "return [r.width, r.height];"
+    )
+    assert width >= 0.95 * 1280 and height >= 0.9 * 800, "the terminal does not fill the window"
+    loaded = driver.execute_script(
+        "return performance.getEntriesByType('resource').map((entry) => entry.name);"
+    )
+    assert loaded and all(url.startswith(web_server.url) for url in loaded), loaded
     assert not driver.get_cookies()
     assert driver.execute_script("return document.cookie") == ""
     (pid,) = web_server.tab_pids()

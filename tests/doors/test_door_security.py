@@ -253,3 +253,24 @@ def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
         raise
     # Both tabs stay open: the module's `served` fixture stops the server (SIGTERM) with
     # them open and checks that it exits 0 and that their processes end with it.
+
+
+def test_a_killed_server_leaves_no_door_behind(tmp_path: Path):
+    """SIGKILL to `study serve` (no chance to clean up) with a tab open: the kernel hangs up
+    on its children (PR_SET_PDEATHSIG), so the tab's door and the warm spare end too."""
+    reason = browser.missing()
+    if reason:
+        pytest.skip(reason)
+    from tests.doors.conftest import assert_no_leftovers, make_door_study
+
+    made = make_door_study(tmp_path / "study", participants=1)
+    server = browser.Served(made.folder, tmp_path / "serve.log", max_participants=2)
+    tab = WsTab(server.port)
+    try:
+        tab.wait_for(ASK_CODE, timeout=40)
+        assert server.join_processes()
+    finally:
+        server.process.kill()
+        server.process.wait()
+        tab.close()
+    assert_no_leftovers(made.folder)
