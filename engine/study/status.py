@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from engine.session.errors import SessionError
@@ -47,8 +48,22 @@ class ParticipantStatus:
         return asdict(self)
 
 
+PARALLEL_FROM = 40
+"""Participants from which `study_status` reads the session files in worker processes."""
+
+
+def session_done(session: Session) -> bool:
+    """True when the participant has nothing left to do: the session finished (a round
+    chose 'finish': at the study's last round it is the only choice) and its closing
+    questions were saved (`Study.is_done`)."""
+    from engine.session import session_status
+
+    status = session_status(session)
+    return status.phase == "finished" and status.interview_done
+
+
 def participant_status(
-    study: Study, participant: Participant, session: Session | None, modified: float | None
+    participant: Participant, session: Session | None, modified: float | None
 ) -> ParticipantStatus:
     """The status of one participant from their session (None: none yet)."""
     base = {
@@ -65,7 +80,7 @@ def participant_status(
     evaluated = [r for r in session.rounds if r.evaluation is not None]
     last = evaluated[-1] if evaluated else None
     interview = session.interview
-    stage = "done" if study.is_done(session) else f"round {session_status(session).round}"
+    stage = "done" if session_done(session) else f"round {session_status(session).round}"
     return ParticipantStatus(
         **base,
         stage=stage,
@@ -84,10 +99,6 @@ def _iso(timestamp: float | None) -> str | None:
     return datetime.fromtimestamp(timestamp, UTC).replace(microsecond=0).isoformat()
 
 
-PARALLEL_FROM = 40
-"""Participants from which `study_status` reads the session files in worker processes."""
-
-
 def study_status(study: Study, *, workers: int = 2) -> list[ParticipantStatus]:
     """Every participant's status, in the order added (one bad file never stops it).
 
@@ -96,42 +107,33 @@ def study_status(study: Study, *, workers: int = 2) -> list[ParticipantStatus]:
     (`engine.loop.parallel`), each taking every `workers`-th participant.
     """
     participants = study.participants()
+    folder = str(study.sessions_dir)
     if workers < 2 or len(participants) < PARALLEL_FROM:
-        return statuses_of(study, [p.id for p in participants])
+        return statuses_of(folder, participants)
     from engine.loop.parallel import run_in_processes
 
-    ids = [p.id for p in participants]
-    jobs = [(str(study.folder), ids[start::workers]) for start in range(workers)]
-    parts = run_in_processes(status_job, jobs, workers, None)
+    jobs = [(folder, participants[start::workers]) for start in range(workers)]
+    parts = run_in_processes(statuses_of, jobs, workers, None)
     by_id = {row.id: row for part in parts for row in part}
-    return [by_id[i] for i in ids]
+    return [by_id[p.id] for p in participants]
 
 
-def status_job(
-    folder: str,
-    ids: list[str],
+def statuses_of(
+    sessions_dir: str,
+    participants: list[Participant],
     progress: Any = None,
     should_stop: Any = None,
 ) -> list[ParticipantStatus]:
-    """A worker's share of `study_status`: the statuses of these participants."""
-    from pathlib import Path
+    """The statuses of `participants`, from their files in `sessions_dir` as they are now
+    (also a worker's job: `progress` and `should_stop` are the pool's, unused)."""
+    from engine.session import SessionStore
 
-    from engine.study.study import Study
-
-    return statuses_of(Study.open(Path(folder)), ids)
-
-
-def statuses_of(study: Study, ids: list[str]) -> list[ParticipantStatus]:
-    """The statuses of the participants `ids` (read from their files now)."""
+    store = SessionStore(Path(sessions_dir))
     out = []
-    store = study.store
-    wanted = set(ids)
-    for participant in study.participants():
-        if participant.id not in wanted:
-            continue
+    for participant in participants:
         path = store.path_for(participant.id)
         if not (path.exists() or path.is_symlink()):
-            out.append(participant_status(study, participant, None, None))
+            out.append(participant_status(participant, None, None))
             continue
         try:
             modified = path.stat().st_mtime
@@ -148,5 +150,5 @@ def statuses_of(study: Study, ids: list[str]) -> list[ParticipantStatus]:
                 )
             )
             continue
-        out.append(participant_status(study, participant, session, modified))
+        out.append(participant_status(participant, session, modified))
     return out

@@ -320,10 +320,9 @@ class Study:
         """True when the participant has nothing left to do: the session finished (a round
         chose 'finish': at the study's last round it is the only choice) and its closing
         questions were saved. The door then shows the farewell."""
-        from engine.session import session_status
+        from engine.study.status import session_done
 
-        status = session_status(session)
-        return status.phase == "finished" and status.interview_done
+        return session_done(session)
 
     def rounds_left(self, session: Session) -> int:
         """Corrective rounds the participant may still ask for after the current round
