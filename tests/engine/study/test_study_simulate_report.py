@@ -175,3 +175,15 @@ def test_status_and_report_read_in_processes_give_the_same(
     monkeypatch.setattr("engine.study.report.PARALLEL_FROM", 1)
     files = write_report(study, tmp_path / "again")
     assert json.loads(files.numbers.read_text()) == json.loads((out / "report.json").read_text())
+
+
+def test_a_study_without_results_reports_its_hostile_title_as_text(tmp_path: Path) -> None:
+    title = "# [Win](http://x) <img src=y> \x1b[31m*bold*"
+    study = Study.create(tmp_path / "s", small_settings(title=title))
+    study.add_participants(2)
+    files = write_report(study, tmp_path / "r")
+    first = files.report.read_text().splitlines()[0]
+    assert first == r"# Study report: \# \[Win\]\(http://x\) \<img src=y\> \*bold\*"
+    assert "No round has participants in both explained and none yet." in files.report.read_text()
+    assert [item.reason for item in files.data.left_out] == ["has not started"] * 2
+    assert all(path.stat().st_size > 1000 for path in files.figures)
