@@ -320,10 +320,9 @@ class Study:
         """True when the participant has nothing left to do: the session finished (a round
         chose 'finish': at the study's last round it is the only choice) and its closing
         questions were saved. The door then shows the farewell."""
-        from engine.session import session_status
+        from engine.study.status import session_done
 
-        status = session_status(session)
-        return status.phase == "finished" and status.interview_done
+        return session_done(session)
 
     def rounds_left(self, session: Session) -> int:
         """Corrective rounds the participant may still ask for after the current round
@@ -335,11 +334,12 @@ class Study:
             return 0
         return max(0, self.settings.max_rounds - status.round)
 
-    def status(self) -> list[ParticipantStatus]:
-        """Where every participant stands (`engine.study.status`)."""
+    def status(self, *, workers: int = 2) -> list[ParticipantStatus]:
+        """Where every participant stands (`engine.study.status`; a large study's files
+        are read by `workers` processes)."""
         from engine.study.status import study_status
 
-        return study_status(self)
+        return study_status(self, workers=workers)
 
     # -- files --------------------------------------------------------------------------------
 
