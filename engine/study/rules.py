@@ -1,7 +1,8 @@
-"""Where a participant stands against the study's rules, from their session and the settings.
+"""How many rounds a participant may still ask for, from their session and the settings.
 
 Kept apart from `Study` (which owns the folder) so that a visit held in memory (`study
-power`, on a machine without the study folder) follows the very same rules.
+power`, on a machine without the study folder) follows the very same rule; whether a
+participant is done is `status.session_done`, for the same reason.
 """
 
 from __future__ import annotations
@@ -9,14 +10,6 @@ from __future__ import annotations
 from engine.session.models import Session
 from engine.session.status import session_status
 from engine.study.settings import StudySettings
-
-
-def session_done(session: Session) -> bool:
-    """True when the participant has nothing left to do: the session finished (a round
-    chose 'finish': at the study's last round it is the only choice) and its closing
-    questions were saved. The door then shows the farewell."""
-    status = session_status(session)
-    return status.phase == "finished" and status.interview_done
 
 
 def rounds_left(settings: StudySettings, session: Session) -> int:

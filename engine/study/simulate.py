@@ -30,8 +30,9 @@ from engine.stages import Stage
 from engine.study.errors import StudyError
 from engine.study.participants import NewParticipant, Participant
 from engine.study.people import MAX_EXTRA_GAMES, PeopleKind, SimulatedParticipant, temperament
-from engine.study.rules import rounds_left, session_done
+from engine.study.rules import rounds_left
 from engine.study.settings import StudySettings
+from engine.study.status import session_done
 from engine.study.study import Study
 
 if TYPE_CHECKING:

@@ -317,9 +317,10 @@ class Study:
             raise self._door_error(f"{current.id}: {error}", PARTICIPANT_TROUBLE) from error
 
     def is_done(self, session: Session) -> bool:
-        """True when the participant has nothing left to do (`rules.session_done`): the
-        door then shows the farewell."""
-        from engine.study.rules import session_done
+        """True when the participant has nothing left to do: the session finished (a round
+        chose 'finish': at the study's last round it is the only choice) and its closing
+        questions were saved. The door then shows the farewell."""
+        from engine.study.status import session_done
 
         return session_done(session)
 
