@@ -3,9 +3,12 @@
 `rounds` has one row per session and round (settings, condition, learner, outcome rates,
 mean return, the Shapley summary per feature, rating, fallbacks, explainer and model);
 `demonstrations` one row per game (outcome, length, round, excluded, source); `interview` one
-row per session and answered question. CSV is always written (stdlib `csv`); Parquet needs
-pyarrow (`pip install 'wumpus-tui[parquet]'`). A file that cannot be read is listed in
-`StudyTables.skipped` and left out: one bad file never stops a study's export.
+row per session and answered question. Every column has one fixed type, the same for every
+study (`export_columns`); CSV is always written (stdlib `csv`, with `schema.json` giving the
+types); Parquet needs pyarrow (`pip install 'wumpus-tui[parquet]'`) and is written with the
+Arrow schema. A file that cannot be read, or holds a value its column cannot (a seed of
+2**90 in an int64 column), is listed in `StudyTables.skipped` and left out: one bad file never
+stops a study's export. Writing is `export_write`'s: atomic, no link followed, 0600.
 
 Fields added by later schema versions (`excluded`, `learner`, the training weights) are read
 with defaults, so files from before and after them export alike.
@@ -13,97 +16,44 @@ with defaults, so files from before and after them export alike.
 
 from __future__ import annotations
 
-import csv
-import math
-from collections.abc import Iterable, Sequence
+import contextlib
+import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 from engine.features import FEATURE_NAMES
 from engine.session.errors import SessionError
+from engine.session.export_columns import (
+    SCHEMA_FILE,
+    TABLES,
+    check_row_types,
+    column_names,
+    schema_document,
+    table_file,
+)
+from engine.session.export_write import ExportError, csv_writer, parquet_writer, write_files
 from engine.session.models import INTERVIEW_QUESTIONS, RoundRecord, Session
 from engine.session.store import SessionStore
 
 ExportFormat = Literal["csv", "parquet"]
-TABLES = ("rounds", "demonstrations", "interview")
+__all__ = ["TABLES", "ExportError", "StudyTables", "study_tables", "write_tables"]
 
-_SETTINGS_COLUMNS = (
-    "session_id",
-    "session_name",
-    "condition",
-    "learner",
-    "explainer",
-    "sampling",
-    "failure_weight",
-    "recency_weight",
-    "map_name",
-    "slip",
-    "monster_start",
-    "max_steps",
-    "map_seed",
-)
-_SHAP_STATS = ("mean", "std", "mean_abs", "direction", "effect")
-ROUND_COLUMNS: tuple[str, ...] = (
-    *_SETTINGS_COLUMNS,
-    "round",
-    "seed",
-    "sample_seed",
-    "training_games",
-    "sampled_games",
-    "training_weight_total",
-    "training_seconds",
-    "episodes",
-    "mean_return",
-    "win_rate",
-    "eaten_rate",
-    "hole_rate",
-    "timeout_rate",
-    *(f"shap_{name}_{stat}" for name in FEATURE_NAMES for stat in _SHAP_STATS),
-    "rating",
-    "choice",
-    "explanation_backend",
-    "explanation_model",
-    "explanation_answered_model",
-    "explanation_temperature",
-    "explanation_seed",
-    "fallbacks",
-    "fallback_from",
-    "contradictions",
-    "checks",
-    "stages_done",
-)
+ROUND_COLUMNS: tuple[str, ...] = column_names("rounds")
 """Columns of the rounds table, in order; a value not reached yet (e.g. no rating) is empty."""
 
-DEMONSTRATION_COLUMNS: tuple[str, ...] = (
-    "session_id",
-    "condition",
-    "learner",
-    "slip",
-    "demonstration_id",
-    "round",
-    "source",
-    "outcome",
-    "length",
-    "return",
-    "excluded",
-    "trained_in_rounds",
-    "created_at",
-)
+DEMONSTRATION_COLUMNS: tuple[str, ...] = column_names("demonstrations")
 """Columns of the demonstrations table; `trained_in_rounds` lists rounds as "0;1"."""
 
-INTERVIEW_COLUMNS: tuple[str, ...] = (
-    "session_id",
-    "condition",
-    "question",
-    "wording",
-    "answer",
-    "completed_at",
-)
+INTERVIEW_COLUMNS: tuple[str, ...] = column_names("interview")
 """Columns of the interview table (long format: one row per answered question)."""
 
 COLUMNS = {"rounds": ROUND_COLUMNS, "demonstrations": DEMONSTRATION_COLUMNS}
 COLUMNS["interview"] = INTERVIEW_COLUMNS
+_SETTINGS_COUNT = ROUND_COLUMNS.index("round")
+"""The settings columns come first: every round row starts with its session's settings."""
+_SHAP_STATS = ("mean", "std", "mean_abs", "direction", "effect")
 
 
 @dataclass(frozen=True)
@@ -151,10 +101,18 @@ def study_tables(folder: Path | str) -> StudyTables:
         except (OSError, ValueError) as error:
             tables.skipped.append((path, str(error) or type(error).__name__))
             continue
+        rows = {
+            "rounds": round_rows(session),
+            "demonstrations": demonstration_rows(session),
+            "interview": interview_rows(session),
+        }
+        misfit = _misfit(rows)
+        if misfit is not None:
+            tables.skipped.append((path, misfit))
+            continue
         sessions += 1
-        tables.rounds.extend(round_rows(session))
-        tables.demonstrations.extend(demonstration_rows(session))
-        tables.interview.extend(interview_rows(session))
+        for name in TABLES:
+            tables.table(name).extend(rows[name])
     return StudyTables(
         tables.rounds, tables.demonstrations, tables.interview, sessions, tables.skipped
     )
@@ -186,7 +144,7 @@ def round_rows(session: Session) -> list[dict[str, Any]]:
 
 
 def _round_columns(record: RoundRecord) -> dict[str, Any]:
-    row: dict[str, Any] = dict.fromkeys(ROUND_COLUMNS[len(_SETTINGS_COLUMNS) :])
+    row: dict[str, Any] = dict.fromkeys(ROUND_COLUMNS[_SETTINGS_COUNT:])
     weights = getattr(record, "training_weights", None) or None
     row.update(
         round=record.index,
@@ -268,52 +226,51 @@ def interview_rows(session: Session) -> list[dict[str, Any]]:
     ]
 
 
+def _misfit(rows: dict[str, list[dict[str, Any]]]) -> str | None:
+    """The first value of a session's rows that its column's type cannot hold, or None."""
+    for name, table_rows in rows.items():
+        for row in table_rows:
+            problem = check_row_types(name, row)
+            if problem is not None:
+                return f"{name} table, {problem}"
+    return None
+
+
+def export_files(export_format: ExportFormat) -> list[str]:
+    """The files an export of `export_format` writes, relative to its folder."""
+    return [SCHEMA_FILE, *(table_file(name, export_format) for name in TABLES)]
+
+
 def write_tables(
-    tables: StudyTables, out: Path | str, export_format: ExportFormat = "csv"
+    tables: StudyTables,
+    out: Path | str,
+    export_format: ExportFormat = "csv",
+    *,
+    force: bool = False,
 ) -> list[Path]:
-    """Write `rounds`, `demonstrations` and `interview` into the folder `out` (made if need be);
-    return the files written. Parquet raises `RuntimeError` when pyarrow is not installed."""
+    """Write `schema.json` and each table (`<table>/<table>.<format>`) into the folder `out`
+    (made if need be); return the files written.
+
+    Refuses (`ExportError`, nothing written) to replace an existing export unless `force`,
+    and always when files were found but none could be read: a folder of unreadable files
+    never overwrites a good export with empty tables. Parquet raises `RuntimeError` when
+    pyarrow is not installed.
+    """
     if export_format not in ("csv", "parquet"):
         raise ValueError(f"format must be 'csv' or 'parquet', got {export_format!r}")
-    out = Path(out).expanduser()
-    writer = _write_csv if export_format == "csv" else _parquet_writer()
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
+    if tables.sessions == 0 and tables.skipped:
+        raise ExportError(
+            f"none of the {len(tables.skipped)} session files could be read, so nothing was "
+            f"written (an earlier export in {out} was left as it was)"
+        )
+    make = csv_writer if export_format == "csv" else parquet_writer
+    schema = (json.dumps(schema_document(export_format), indent=2) + "\n").encode("utf-8")
+    files = {SCHEMA_FILE: lambda stream: stream.write(schema)}
     for name in TABLES:
-        path = out / f"{name}.{export_format}"
-        writer(path, COLUMNS[name], tables.table(name))
-        written.append(path)
+        files[table_file(name, export_format)] = make(name, tables.table(name))
+    written = write_files(out, files, force=force)
+    other = "parquet" if export_format == "csv" else "csv"
+    for name in TABLES:  # a table's folder holds one format, or a folder read breaks
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(Path(out).expanduser() / table_file(name, other))
     return written
-
-
-def _cell(value: Any) -> Any:
-    """A CSV cell: empty for None, and NaN/inf as pandas spells them (read back as floats)."""
-    if value is None:
-        return ""
-    if isinstance(value, float) and not math.isfinite(value):
-        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
-    return value
-
-
-def _write_csv(path: Path, columns: Sequence[str], rows: Iterable[dict[str, Any]]) -> None:
-    with path.open("w", newline="", encoding="utf-8") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(columns), extrasaction="ignore")
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({key: _cell(row.get(key)) for key in columns})
-
-
-def _parquet_writer() -> Any:
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError as error:
-        raise RuntimeError(
-            "Parquet needs pyarrow: pip install 'wumpus-tui[parquet]' (or use --format csv)"
-        ) from error
-
-    def write(path: Path, columns: Sequence[str], rows: Sequence[dict[str, Any]]) -> None:
-        data = {key: [row.get(key) for row in rows] for key in columns}
-        pq.write_table(pa.table({key: pa.array(values) for key, values in data.items()}), path)
-
-    return write

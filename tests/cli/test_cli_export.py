@@ -53,7 +53,7 @@ def test_export_writes_three_csv_tables_that_pandas_reads(
     assert ".tmp" not in captured.err
 
     session = SessionStore(study).load(study / "example-two-rounds.json")
-    rounds = pd.read_csv(out / "rounds.csv")
+    rounds = pd.read_csv(out / "rounds" / "rounds.csv")
     assert tuple(rounds.columns) == ROUND_COLUMNS
     assert len(rounds) == sum(
         len(SessionStore(EXAMPLES).load(path).rounds) for path in EXAMPLES.glob("*.json")
@@ -73,7 +73,7 @@ def test_export_writes_three_csv_tables_that_pandas_reads(
             assert row[f"shap_{summary.name}_effect"] == summary.effect
     assert {f"shap_{name}_direction" for name in FEATURE_NAMES} <= set(rounds.columns)
 
-    games = pd.read_csv(out / "demonstrations.csv")
+    games = pd.read_csv(out / "demonstrations" / "demonstrations.csv")
     assert len(games) == sum(
         len(SessionStore(EXAMPLES).load(path).demonstrations) for path in EXAMPLES.glob("*.json")
     )
@@ -86,7 +86,7 @@ def test_export_writes_three_csv_tables_that_pandas_reads(
     assert mine.loc[first.id, "source"] == first.source
     assert str(mine.loc[session.rounds[1].training_set[0], "trained_in_rounds"]).endswith("1")
 
-    answers = pd.read_csv(out / "interview.csv")
+    answers = pd.read_csv(out / "interview" / "interview.csv")
     assert list(answers.question) == ["understood", "improve"]
     assert list(answers.answer) == ["mostly", "bigger letters, please"]
     assert set(answers.session_id) == {"example-two-rounds"}
@@ -110,11 +110,11 @@ def test_parquet_matches_the_csv(study: Path, tmp_path: Path) -> None:
         == 0
     )
     for name in ("rounds", "demonstrations", "interview"):
-        from_csv = pd.read_csv(tmp_path / "c" / f"{name}.csv")
-        from_parquet = pd.read_parquet(tmp_path / "p" / f"{name}.parquet")
+        from_csv = pd.read_csv(tmp_path / "c" / name / f"{name}.csv")
+        from_parquet = pd.read_parquet(tmp_path / "p" / name / f"{name}.parquet")
         assert list(from_parquet.columns) == list(from_csv.columns)
         assert len(from_parquet) == len(from_csv)
-    rounds = pd.read_parquet(tmp_path / "p" / "rounds.parquet")
+    rounds = pd.read_parquet(tmp_path / "p" / "rounds" / "rounds.parquet")
     assert rounds.win_rate.dtype.kind == "f"
 
 
@@ -136,10 +136,10 @@ def test_a_missing_folder_is_a_clear_error(tmp_path: Path, capsys) -> None:
 def test_an_empty_folder_exports_empty_tables_with_their_columns(tmp_path: Path) -> None:
     (tmp_path / "empty").mkdir()
     assert main(["export", "--sessions-dir", str(tmp_path / "empty"), "--out", str(tmp_path)]) == 0
-    assert tuple(pd.read_csv(tmp_path / "rounds.csv").columns) == ROUND_COLUMNS
+    assert tuple(pd.read_csv(tmp_path / "rounds" / "rounds.csv").columns) == ROUND_COLUMNS
     assert study_tables(tmp_path / "empty").sessions == 0
 
 
 def test_the_sessions_dir_may_come_before_the_command(study: Path, tmp_path: Path) -> None:
     assert main(["--sessions-dir", str(study), "export", "--out", str(tmp_path / "o")]) == 0
-    assert (tmp_path / "o" / "demonstrations.csv").is_file()
+    assert (tmp_path / "o" / "demonstrations" / "demonstrations.csv").is_file()
