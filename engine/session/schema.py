@@ -2,7 +2,9 @@
 
 Researchers validate and load session files with their own tools (jsonschema, R, pandas); the
 schema says what every key means without reading this code. It is generated, never written
-by hand: `python -m engine.session.schema --write` rewrites `schema/session.schema.json`
+by hand: pydantic gives the types, `schema_rules` adds every rule of the loader that a schema
+can say (and the description lists what only the loader checks);
+`python -m engine.session.schema --write` rewrites `schema/session.schema.json`
 after a model changes (a test fails while the shipped file is stale), and `--check` only
 compares. A wheel carries the file as `engine/schema/session.schema.json`.
 """
@@ -31,8 +33,9 @@ def checkout_schema_path() -> Path:
 def session_json_schema() -> dict[str, Any]:
     """The schema of a session file as this code writes it (keys by alias, e.g. `return`)."""
     from engine.session.models import SCHEMA_VERSION, Session
+    from engine.session.schema_rules import tighten
 
-    schema = Session.model_json_schema(by_alias=True)
+    schema = tighten(Session.model_json_schema(by_alias=True))
     return {
         "$schema": DIALECT,
         "$comment": (
