@@ -24,6 +24,11 @@ from engine.session.storage import FILE_MODE
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 
 
+_ATTEMPTS = 5
+"""Opens of a lock file removed by its last holder before `acquire` gives up (one suffices
+unless other processes keep taking and removing it)."""
+
+
 def lock_path(session_path: Path) -> Path:
     """The sidecar lock file of a session file: `<folder>/<stem>.lock`."""
     return session_path.with_name(f"{session_path.stem}.lock")
@@ -47,23 +52,31 @@ class SessionLock:
         return self._fd is not None
 
     def acquire(self) -> SessionLock:
-        """Take the lock, or raise `SessionLockedError` naming the holder's pid."""
+        """Take the lock, or raise `SessionLockedError` naming the holder's pid.
+
+        The lock is on the file the path names once it is held: a holder that was done may
+        have removed the lock file between this process's open and its lock (`release(
+        remove=True)`), leaving this process locking a file nobody else will open; then it
+        opens the path again.
+        """
         if self._fd is not None:
             return self
-        try:
-            fd = os.open(self.path, os.O_RDWR | os.O_CREAT | _NOFOLLOW, FILE_MODE)
-        except OSError as error:
-            raise SessionError(
-                f"cannot create the lock file {self.path.name} ({error.strerror}); "
-                "the session can only be opened where its folder is writable",
-                path=self.path,
-            ) from error
-        try:
-            lock_exclusive(fd, self.path)
-        except OSError as error:
-            pid = _read_pid(fd)
+        for _attempt in range(_ATTEMPTS):
+            fd = self._open()
+            try:
+                lock_exclusive(fd, self.path)
+            except OSError as error:
+                pid = _read_pid(fd)
+                os.close(fd)
+                raise SessionLockedError(self.session_id, path=self.path, pid=pid) from error
+            if _names(self.path, fd):
+                break
+            unlock(fd, self.path)
             os.close(fd)
-            raise SessionLockedError(self.session_id, path=self.path, pid=pid) from error
+        else:
+            raise SessionError(
+                f"the lock file {self.path.name} keeps being replaced; try again", path=self.path
+            )
         with contextlib.suppress(OSError):
             os.ftruncate(fd, 0)
             os.lseek(fd, 0, os.SEEK_SET)
@@ -71,11 +84,31 @@ class SessionLock:
         self._fd = fd
         return self
 
-    def release(self) -> None:
-        """Give the lock up (idempotent). The lock file stays: deleting it would race."""
+    def _open(self) -> int:
+        """A descriptor of the lock file (created, mode 0600, never through a link)."""
+        try:
+            return os.open(self.path, os.O_RDWR | os.O_CREAT | _NOFOLLOW, FILE_MODE)
+        except OSError as error:
+            raise SessionError(
+                f"cannot create the lock file {self.path.name} ({error.strerror}); "
+                "the session can only be opened where its folder is writable",
+                path=self.path,
+            ) from error
+
+    def release(self, *, remove: bool = False) -> None:
+        """Give the lock up (idempotent).
+
+        The lock file stays unless `remove`: a writer that is done with the session for good
+        (a headless experiment) removes it while it still holds the lock, so it never leaves
+        empty `.lock` files behind; `acquire` notices a removed file and opens the new one,
+        so a process that opened the old file just before cannot think it holds the lock.
+        """
         if self._fd is None:
             return
         fd, self._fd = self._fd, None
+        if remove and _names(self.path, fd):
+            with contextlib.suppress(OSError):
+                os.unlink(self.path)
         with contextlib.suppress(OSError):
             os.ftruncate(fd, 0)
         unlock(fd, self.path)
@@ -91,6 +124,16 @@ class SessionLock:
         tb: TracebackType | None,
     ) -> None:
         self.release()
+
+
+def _names(path: Path, fd: int) -> bool:
+    """True while `path` is the file open as `fd` (same device and inode, not removed)."""
+    try:
+        there = os.stat(path, follow_symlinks=False)
+    except OSError:
+        return False
+    held = os.fstat(fd)
+    return (there.st_dev, there.st_ino) == (held.st_dev, held.st_ino)
 
 
 def _read_pid(fd: int) -> int | None:

@@ -34,10 +34,11 @@ class LockedSaver:
         return self.store.save(session, path=self.store.path_for(session.id))
 
     def close(self) -> None:
-        """Release every lock taken (idempotent)."""
+        """Release every lock taken and remove its lock file (idempotent): a headless run is
+        done with its sessions, and empty `.lock` files must not pile up in the folder."""
         locks, self._locks = self._locks, {}
         for lock in locks.values():
-            lock.release()
+            lock.release(remove=True)
 
     def __del__(self) -> None:
         """Release the locks when the saver is dropped (the end of a simulated session)."""

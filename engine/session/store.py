@@ -29,6 +29,11 @@ SESSIONS_DIR_ENV = "WUMPUS_TUI_SESSIONS_DIR"
 """Environment variable that overrides the default sessions folder."""
 
 
+def _looks_like_path(text: str) -> bool:
+    """True for text that names a file rather than an id ('/x/y.json', 'a.json', '~/s')."""
+    return os.sep in text or "/" in text or text.endswith(".json") or text.startswith("~")
+
+
 def default_sessions_dir() -> Path:
     """The sessions folder: `$WUMPUS_TUI_SESSIONS_DIR`, else the user data dir + 'sessions'."""
     override = os.environ.get(SESSIONS_DIR_ENV)
@@ -109,9 +114,24 @@ class SessionStore:
         raise SessionError("there is no such session file", path=text)
 
     def _target(self, reference: str | Path) -> Path:
-        """A `str` is an id inside the folder; a `Path` is an explicit file."""
+        """A `str` is an id inside the folder; a `Path` is an explicit file.
+
+        A string that looks like a path is refused with the way to load it (`Path(...)`), not
+        taken as one: ids come from what people type in the app (a participant's among them),
+        and a typed id must never reach a file outside the sessions folder.
+        """
         if isinstance(reference, Path):
             return real_file(reference.expanduser())
+        if (
+            isinstance(reference, str)
+            and not is_session_id(reference)
+            and _looks_like_path(reference)
+        ):
+            shown = repr(reference) if len(reference) <= 60 else repr(reference[:57] + "...")
+            raise SessionError(
+                f"{printable(shown)} is not a session id; to load a session file by its path, "
+                f"pass a Path: store.load(Path({printable(shown)}))"
+            )
         return self.path_for(reference)
 
     # -- create, load, save ------------------------------------------------------------------
