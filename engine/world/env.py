@@ -54,6 +54,10 @@ class WumpusWorldEnv(gym.Env):
     `get_keys_to_action()` gives: w a s d). `"human"`: a pygame window where a display and
     pygame exist; otherwise one warning and the text grid on stdout.
 
+    The world has no "stay" action, so `play`'s no-op (action 0, left) would walk left on
+    every frame without a key: play it turn by turn, as the app does, with
+    `play(env, wait_on_player=True)` (a step only while a key is held).
+
     ## Information
     `info["outcome"]` is "goal", "hole", "eaten" or "timeout" on the last step, None before;
     `info["intended_action"]`, `info["executed_action"]` tell whether the ice slipped.
@@ -168,7 +172,11 @@ class WumpusWorldEnv(gym.Env):
         super().close()
 
     def get_keys_to_action(self) -> dict[tuple[str, ...], int]:
-        """Keys for `gymnasium.utils.play`: a left, s down, d right, w up."""
+        """Keys for `gymnasium.utils.play`: a left, s down, d right, w up.
+
+        Pass `wait_on_player=True` to `play`: every action moves, so there is no no-op to
+        give it, and its default (0) would walk left on every frame without a key.
+        """
         return {("a",): 0, ("s",): 1, ("d",): 2, ("w",): 3}
 
 
