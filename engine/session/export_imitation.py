@@ -53,7 +53,7 @@ def imitation_export(folder: Path | str) -> ImitationExport:
         except SessionError as error:
             reason = f"{error.field}: {error.problem}" if error.field else error.problem
             result.skipped.append((path, reason))
-        except (OSError, ValueError, DemonstrationError) as error:
+        except (OSError, ValueError, OverflowError, DemonstrationError) as error:
             result.skipped.append((path, str(error) or type(error).__name__))
     return result
 

@@ -195,6 +195,10 @@ def test_a_big_integer_skips_and_names_its_file(
     assert "64-bit" in tables.skipped[0][1] or "number" in tables.skipped[0][1]
     written = write_tables(tables, tmp_path / "p", "parquet")
     assert len(written) == 4 and tables.sessions == 3
+    from engine.session.export_imitation import imitation_export
+
+    arrays = imitation_export(study)  # the .npz: a round of 10**30 is named, not raised
+    assert len(arrays.arrays) + len(arrays.skipped) == 4
 
 
 def test_a_folder_of_unreadable_files_never_replaces_a_good_export(
