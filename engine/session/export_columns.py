@@ -39,6 +39,9 @@ CSV_NOTE = (
 )
 
 
+_CSV_TEXT = "; in CSV a leading ' is added before = + - @, a tab or a carriage return (OWASP)"
+
+
 @dataclass(frozen=True)
 class Column:
     """One column of an export table: its name, its one type, and what it holds."""
@@ -212,7 +215,8 @@ def schema_document(export_format: str) -> dict[str, Any]:
                         "polars": _POLARS[column.type],
                         "pandas": _PANDAS[column.type],
                         "duckdb": _DUCKDB[column.type],
-                        "note": column.note,
+                        "note": column.note
+                        + (_CSV_TEXT if export_format == "csv" and column.type == "string" else ""),
                     }
                     for column in TABLE_COLUMNS[table]
                 ],

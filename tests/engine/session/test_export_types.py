@@ -164,3 +164,13 @@ def test_the_schema_document_is_the_same_for_every_study_and_names_the_csv_rule(
     kinds = {c["name"]: c["type"] for c in document["tables"]["rounds"]["columns"]}
     assert kinds["rating"] == "int64" and kinds["explanation_temperature"] == "float64"
     assert kinds["explanation_seed"] == "int64" and kinds["session_name"] == "string"
+
+
+def test_the_csv_notes_of_text_columns_say_how_formulas_are_neutralised() -> None:
+    def notes(export_format: str) -> dict[str, str]:
+        columns = schema_document(export_format)["tables"]["interview"]["columns"]
+        return {c["name"]: c["note"] for c in columns}
+
+    assert "OWASP" in notes("csv")["answer"] and "OWASP" not in notes("parquet")["answer"]
+    rounds = schema_document("csv")["tables"]["rounds"]["columns"]
+    assert not any("OWASP" in c["note"] for c in rounds if c["type"] != "string")
