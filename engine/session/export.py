@@ -261,7 +261,7 @@ def write_tables(
     if tables.sessions == 0 and tables.skipped:
         raise ExportError(
             f"none of the {len(tables.skipped)} session files could be read, so nothing was "
-            f"written (an earlier export in {out} was left as it was)"
+            f"written (what {out} holds was left as it is)"
         )
     make = csv_writer if export_format == "csv" else parquet_writer
     schema = (json.dumps(schema_document(export_format), indent=2) + "\n").encode("utf-8")

@@ -67,7 +67,7 @@ def write_imitation(export: ImitationExport, out: Path | str, *, force: bool = F
     if not export.arrays and export.skipped:
         raise ExportError(
             f"none of the {len(export.skipped)} session files could be exported, so nothing "
-            f"was written (an earlier export in {out} was left as it was)"
+            f"was written (what {out} holds was left as it is)"
         )
 
     def writer(arrays: dict[str, np.ndarray]) -> Callable[[IO[bytes]], None]:

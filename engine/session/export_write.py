@@ -114,7 +114,8 @@ def write_files(out: Path | str, files: Mapping[str, Writer], *, force: bool = F
     Refuses (`ExportError`, nothing written) when one of them exists unless `force`; a folder
     on the way that is a link or not a folder is refused even then. Every file is written in
     full to a temporary file first, and only when all are written are they renamed into
-    place, so a failure leaves the earlier export as it was.
+    place, so a failure while writing (a full disk, a writer's error) leaves the earlier
+    export as it was.
     """
     out = Path(out).expanduser()
     if not force:
@@ -177,16 +178,17 @@ def _write_temporary(target: Path, writer: Writer) -> Path:
     """Write `target`'s content to `.<name>.tmp` beside it (never through a link, never
     blocking), flushed to disk, mode 0600; return the temporary file's path."""
     tmp = target.with_name(f".{target.name}.tmp")
+    # A killed export's leftover, or a planted link or FIFO: unlinking removes the entry
+    # itself, never what a link points to; the exclusive create below then follows nothing.
     with contextlib.suppress(FileNotFoundError):
-        os.unlink(
-            tmp
-        )  # a killed export's leftover, or a planted link: the link goes, not its target
+        os.unlink(tmp)
     fd = open_for_writing(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, FILE_MODE)
     try:
         with os.fdopen(fd, "wb", closefd=False) as stream:
             writer(stream)
             stream.flush()
-        os.fchmod(fd, FILE_MODE)
+        if hasattr(os, "fchmod"):  # created 0600 already; this undoes a umask's oddities
+            os.fchmod(fd, FILE_MODE)
         os.fsync(fd)
     except BaseException:
         os.close(fd)
