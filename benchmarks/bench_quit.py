@@ -1,7 +1,7 @@
 """Quitting while a round's stage will not stop: how long `q` waits before it shuts the
 round's thread out and leaves.
 
-Target: no more than `STOP_TIMEOUT` (2 s) plus 0.5 s; the test suite only checks, by events,
+Target: no more than `STOP_TIMEOUT` (1 s) plus 0.5 s; the test suite only checks, by events,
 that quitting does not wait for the stage (issue 13: time belongs here, not in tests).
 """
 

@@ -84,8 +84,8 @@ async def training_stall(
     lateness: list[float] = []
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.pause()
-        if warm:
-            await app.workers.wait_for_complete()
+        if warm and app.warm_up_thread is not None:
+            await asyncio.to_thread(app.warm_up_thread.join)
         expected = [time.perf_counter() + 0.01]
 
         def tick() -> None:
@@ -152,7 +152,8 @@ async def key_to_redraw(folder: Path, presses: int = 60) -> tuple[float, float]:
     app = make_app(folder, examples_dir=None, replay_autoplay=False)
     times: list[float] = []
     async with app.run_test(size=(80, 24)) as pilot:
-        await app.workers.wait_for_complete()  # the warm-up
+        if app.warm_up_thread is not None:  # the warm-up
+            await asyncio.to_thread(app.warm_up_thread.join)
         await pilot.press("n", "enter")
         grid = app.screen.query_one(WorldGrid)
         drawn = [0.0]

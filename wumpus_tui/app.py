@@ -12,17 +12,19 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import signal
+import threading
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from textual import events, on
 from textual.app import App
 from textual.binding import Binding, BindingType
+from textual.driver import Driver
+from textual.message import Message
 from textual.screen import Screen
-from textual.worker import Worker, WorkerState
 
 from wumpus_tui.exits import Exits
-from wumpus_tui.round_worker import RoundWorker, warm_up
+from wumpus_tui.round_worker import RoundWorker, start_warm_up
 from wumpus_tui.screens import ListsSessions
 from wumpus_tui.session_edits import SessionEdit, SessionWriter
 from wumpus_tui.theme import DEFAULT_THEME, HIGH_CONTRAST, HIGH_CONTRAST_THEME, UISettings
@@ -76,6 +78,8 @@ class WumpusApp(App[int]):
         self.ui_settings = UISettings.load(options.settings_path)
         self.first_frame_shown = False
         self._size_class = "normal"
+        self.warm_up_thread: threading.Thread | None = None
+        """The thread importing the training stack (None when `warm_up` is off)."""
         self.farewell: str | None = None
         """Printed by `run_app` after a quit that saved: where the session stands."""
 
@@ -101,13 +105,26 @@ class WumpusApp(App[int]):
 
         return HomeScreen()
 
+    def get_driver_class(self) -> type[Driver]:
+        """Textual's driver, but on Linux and macOS one that notices a vanished terminal."""
+        driver_class = super().get_driver_class()
+        from textual.drivers.linux_driver import LinuxDriver
+
+        if driver_class is LinuxDriver:
+            from wumpus_tui.terminal_driver import TerminalDriver
+
+            return TerminalDriver
+        return driver_class
+
     def on_mount(self) -> None:
         """Register the high-contrast theme, apply the remembered one, open `--session`."""
         self.register_theme(HIGH_CONTRAST)
         self.theme = self.ui_settings.theme
         if self.options.handle_signals:
-            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
-                asyncio.get_running_loop().add_signal_handler(signal.SIGHUP, self._on_hangup)
+            loop = asyncio.get_running_loop()
+            for number, handler in self._signal_handlers().items():
+                with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
+                    loop.add_signal_handler(number, handler)
         if self.options.session is not None:
             self.open_session(self.options.session)
         self.check_size(self.size.width, self.size.height)
@@ -120,13 +137,27 @@ class WumpusApp(App[int]):
         if isinstance(home := self.screen_stack[0], ListsSessions):
             home.refresh_entries()
         if self.options.warm_up:  # the training stack loads while the user reads and plays
-            self.run_worker(warm_up, thread=True, exit_on_error=False, group="warm-up")
+            self.warm_up_thread = start_warm_up()
 
     def on_unmount(self) -> None:
-        """Remove the SIGHUP handler (the loop outlives the app in tests)."""
+        """Remove the signal handlers (the loop outlives the app in tests)."""
         if self.options.handle_signals:
-            with contextlib.suppress(Exception):
-                asyncio.get_running_loop().remove_signal_handler(signal.SIGHUP)
+            for number in self._signal_handlers():
+                with contextlib.suppress(Exception):
+                    asyncio.get_running_loop().remove_signal_handler(number)
+
+    def _signal_handlers(self) -> dict[int, Any]:
+        """SIGHUP (the terminal or SSH connection went away) and SIGTERM (systemd, docker
+        stop, a closed SSH session's parent): each saves and leaves, on the event loop."""
+        return {
+            signal.SIGHUP: lambda: self.call_later(self.exits.hang_up),
+            signal.SIGTERM: lambda: self.call_later(self.exits.terminate),
+        }
+
+    def on_terminal_driver_closed(self, message: Message) -> None:
+        """`TerminalDriver.Closed`: the terminal hung up (with or without a SIGHUP to this
+        process): save and leave as after SIGHUP."""
+        self.call_later(self.exits.hang_up)
 
     # -- size --------------------------------------------------------------------------------
 
@@ -301,13 +332,6 @@ class WumpusApp(App[int]):
         """Explain the failure in plain words; the traceback goes to the log."""
         self.rounds.failed(message)
 
-    def on_worker_state_changed(self, event: Worker.StateChanged) -> None:
-        """Refresh the footer's keys when the round worker starts or stops."""
-        started_or_ended = event.state != WorkerState.PENDING
-        # No screens are left while the app shuts down.
-        if event.worker.group == "round" and started_or_ended and self.screen_stack:
-            self.refresh_bindings()
-
     # -- actions -----------------------------------------------------------------------------
 
     def action_quit(self) -> None:
@@ -317,10 +341,6 @@ class WumpusApp(App[int]):
         Enter, then ctrl+q at once) is saved first, and the quit never saves over it.
         """
         self.call_later(self.exits.quit)
-
-    def _on_hangup(self) -> None:
-        """SIGHUP (the SSH connection dropped): save and leave, on the event loop."""
-        self.call_later(self.exits.hang_up)
 
     def action_interrupt(self) -> None:
         """ctrl+c: ask whether to cancel the running work; otherwise do nothing."""

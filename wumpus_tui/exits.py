@@ -1,12 +1,15 @@
-"""The ways out of the app while a round may run: q and ctrl+q, SIGHUP, and ctrl+c's question.
+"""The ways out of the app while a round may run: q and ctrl+q, SIGHUP and SIGTERM (or a
+terminal that went away), and ctrl+c's question.
 
 A component the App owns, apart from it so the App's file keeps to its one job. Leaving stops
 the round's thread (bounded by `STOP_TIMEOUT`) before the App's last save and the lock's
-release; the App saves, never the thread.
+release; the App saves, never the thread. One exit's save at a time: a signal that comes
+while a quit saves waits for it (two saves of one file at once would race on its temporary).
 """
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import sys
 from typing import TYPE_CHECKING
@@ -18,7 +21,11 @@ if TYPE_CHECKING:
     from wumpus_tui.app import WumpusApp
 
 HANGUP_EXIT_CODE = 128 + 1
-"""The exit code after SIGHUP (signal 1) once the session is saved."""
+"""The exit code after SIGHUP (signal 1), or a terminal that went away, once saved."""
+TERMINATED_EXIT_CODE = 128 + 15
+"""The exit code after SIGTERM (signal 15) once the session is saved and the terminal
+restored: what a shell reports for a process SIGTERM ended, so a service manager still sees
+that it was stopped; 1 if the save failed."""
 
 
 class Exits:
@@ -31,6 +38,15 @@ class Exits:
         self._asking_to_quit = False
         self.cancel_asked = False
         """The "Cancel the training?" question is open (the round may finish under it)."""
+        self._unasked: str | None = None
+        """The signal (or hangup) the app is leaving for, once one came."""
+        self._saving = asyncio.Lock()
+        self._exited = False
+
+    @property
+    def left_unasked(self) -> bool:
+        """The app is leaving (or left) for a signal or a terminal gone, not for a key."""
+        return self._unasked is not None
 
     async def save_for_exit(self) -> str | None:
         """Stop the round's thread, take in what screens hold typed, save; the failure or None.
@@ -56,7 +72,11 @@ class Exits:
         if self.quitting or self._asking_to_quit:
             return
         self.quitting = True
-        error = await self.save_for_exit()
+        async with self._saving:
+            if self._exited:
+                return
+            error = await self.save_for_exit()
+            self._exited = error is None
         if error is None:
             from wumpus_tui.farewell import farewell_text, session_screen
 
@@ -88,19 +108,36 @@ class Exits:
         )
 
     async def hang_up(self) -> None:
-        """Save and exit; nobody can be asked, so a failed save goes to stderr and the log."""
+        """SIGHUP or a terminal gone: save and exit (128 + 1, as a shell reports a process the
+        hangup ended: scripts and ssh wrappers must not read a dropped connection as a clean
+        exit)."""
+        await self._leave_unasked("hangup", HANGUP_EXIT_CODE)
+
+    async def terminate(self) -> None:
+        """SIGTERM: save, restore the terminal (Textual's shutdown does) and exit 143."""
+        await self._leave_unasked("SIGTERM", TERMINATED_EXIT_CODE)
+
+    async def _leave_unasked(self, why: str, code: int) -> None:
+        """Save and exit with `code`; nobody is asked (nobody may be there), so a failed save
+        goes to stderr and the log, and the exit code is 1. Once only: a hangup after SIGTERM
+        changes nothing."""
         app = self._app
+        if self._unasked is not None:
+            return
+        self._unasked = why
         self.quitting = True
-        error = await self.save_for_exit()
+        async with self._saving:
+            if self._exited:  # a quit saved and left while this waited
+                return
+            error = await self.save_for_exit()
+            self._exited = True
         if error is not None:
-            report = f"wumpus-tui: error: the session could not be saved at hangup: {error}"
+            report = f"wumpus-tui: error: the session could not be saved at {why}: {error}"
             log_failure(app.store.folder, report)
             with contextlib.suppress(Exception):
                 print(report, file=sys.__stderr__, flush=True)
         app.close_session()
-        # 128 + SIGHUP, as a shell reports a process the hangup ended: scripts and ssh wrappers
-        # must not read a dropped connection as a clean exit (issue 13). 1: not even saved.
-        code = HANGUP_EXIT_CODE if error is None else 1
+        code = code if error is None else 1
         app.exit(code, return_code=code)
 
     def interrupt(self) -> None:

@@ -8,13 +8,17 @@ fakes in through one typed set of options, and `app.py` keeps to the App. This m
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import os
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from wumpus_tui.app import WumpusApp
+from wumpus_tui.terminal_check import TERMINAL_REFUSED_EXIT_CODE, terminal_refusal
 from wumpus_tui.theme import SETTINGS_FILE_NAME
 
 if TYPE_CHECKING:
@@ -112,6 +116,10 @@ def run_app(
     reference: Path | None = None
     if session is not None:
         reference = SessionStore(sessions_dir).resolve(session)
+    refusal = terminal_refusal()
+    if refusal is not None:
+        print(refusal, file=sys.stderr)
+        return TERMINAL_REFUSED_EXIT_CODE
     app = make_app(sessions_dir, explainer_settings, session=reference, handle_signals=True)
     result = app.run()
     # A crash (an exception the app could not handle) sets return_code 1 and returns None.
@@ -122,4 +130,22 @@ def run_app(
 
         width = max(40, min(shutil.get_terminal_size().columns, 100) - 1)
         print("\n".join(textwrap.fill(line, width) for line in app.farewell.splitlines()))
-    return code
+    return end_process_after(app, code)
+
+
+def end_process_after(app: WumpusApp, code: int) -> int:
+    """`code`, or the process ends here with it when waiting longer would only keep it alive.
+
+    After a signal (the terminal gone, SIGTERM) or with a round's thread that did not stop in
+    time, the session is saved and its lock released, and nothing is left to do: the
+    interpreter's own shutdown (torch's modules, about a second) would keep a process with no
+    terminal alive past the second a hangup allows. Output is flushed first. Other exits
+    return `code` to the caller as usual. Every door that runs the app (`study join` too)
+    ends through this.
+    """
+    if not (app.exits.left_unasked or app.rounds.thread_alive):
+        return code
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(code)

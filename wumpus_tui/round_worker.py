@@ -5,6 +5,11 @@ file and never touches a widget: it posts every session the pipeline yields (`Ro
 and the App saves it on its own thread, the one writer. The newest session is also kept in the
 run's `RoundRun`, a small thread-safe holder, because quitting must save it while its message
 may still be queued. A run the App stopped listening to (the session was closed) is ignored.
+
+The thread is a daemon thread of its own, not a Textual thread worker: those run in asyncio's
+default executor, which the interpreter waits for at exit, so a stage that had not yet
+stopped kept the process alive (blank, with no terminal) after the App had saved and left.
+Leaving waits `STOP_TIMEOUT` for the thread; every stage checks `should_stop` well within it.
 """
 
 from __future__ import annotations
@@ -14,8 +19,6 @@ import threading
 import traceback
 from functools import partial
 from typing import TYPE_CHECKING
-
-from textual.worker import get_current_worker
 
 from wumpus_tui.error_log import log_failure, redact_text
 from wumpus_tui.messages import (
@@ -34,8 +37,10 @@ if TYPE_CHECKING:
     from wumpus_tui.app import WumpusApp
     from wumpus_tui.pipeline import RoundRunner
 
-STOP_TIMEOUT = 2.0
-"""Seconds quitting waits for the round's thread to stop before it stops listening to it."""
+STOP_TIMEOUT = 1.0
+"""Seconds leaving waits for the round's thread to stop before it stops listening to it
+(every stage answers `should_stop` within a fraction of it: evaluation in chunks, learning per
+iteration, the explainer's exchange in slices)."""
 
 WARM_MODULES = ("torch", "scipy.stats", "engine.irl", "engine.attribution", "engine.loop")
 """What a round imports; loaded ahead by `warm_up`."""
@@ -53,7 +58,9 @@ class RoundRun:
         """The open session the run started from (its lock guards every save of it)."""
         self.round_index = round_index
         self.done = threading.Event()
-        """Set when the thread has returned (Textual says a cancelled worker ended at once)."""
+        """Set when the thread has returned."""
+        self.stop_asked = threading.Event()
+        """Set by the App to ask the thread to stop at its next `should_stop` check."""
         self.closed = False
         """The App no longer listens (changed on the App's thread only)."""
         self._latest: Session | None = None
@@ -80,11 +87,18 @@ class RoundWorker:
         """The run the App listens to (None before the first, or once closed)."""
         self.latest_progress: tuple[RoundProgress, tuple[float, ...]] | None = None
         """The last progress event and the losses so far (a training screen shown late)."""
+        self._threads: list[threading.Thread] = []
 
     @property
     def running(self) -> bool:
-        """True while the round pipeline runs in its worker."""
-        return any(w.group == "round" and not w.is_finished for w in self._app.workers)
+        """True while the listened run's thread works and has not been asked to stop."""
+        run = self.run
+        return run is not None and not run.done.is_set() and not run.stop_asked.is_set()
+
+    @property
+    def thread_alive(self) -> bool:
+        """Whether any round thread (listened to or not) has yet to return."""
+        return any(thread.is_alive() for thread in self._threads)
 
     def listens(self, run: RoundRun) -> bool:
         """Whether a message of `run` still counts (the current, open run)."""
@@ -97,24 +111,33 @@ class RoundWorker:
         runner: RoundRunner,
         explainer_settings: ExplainerSettings | None,
     ) -> RoundRun:
-        """Run the round of `open_session` in a thread worker of the App."""
-        self.close()  # a cancelled thread that still runs is not listened to any more
+        """Run the round of `open_session` in a thread of its own (a daemon thread)."""
+        self.cancel()  # one round at a time: an older thread stops, and is not listened to
+        self.close()
         self.latest_progress = None
         run = RoundRun(open_session, round_index)
         self.run = run
-        self._app.run_worker(
-            partial(self._work, run, open_session.session, runner, explainer_settings),
-            name="round",
-            group="round",
-            thread=True,
-            exclusive=True,
-            exit_on_error=False,
+        self._threads = [thread for thread in self._threads if thread.is_alive()]
+        thread = threading.Thread(
+            target=partial(self._work, run, open_session.session, runner, explainer_settings),
+            name="wumpus-round",
+            daemon=True,
         )
+        self._threads.append(thread)
+        thread.start()
+        self._refresh_keys()
         return run
 
     def cancel(self) -> None:
-        """Ask the worker to stop at its next check (finished stages are already posted)."""
-        self._app.workers.cancel_group(self._app, "round")
+        """Ask the thread to stop at its next check (finished stages are already posted)."""
+        if self.run is not None:
+            self.run.stop_asked.set()
+            self._refresh_keys()
+
+    def _refresh_keys(self) -> None:
+        """The footer's keys follow whether a round runs (no screens while shutting down)."""
+        if self._app.screen_stack:
+            self._app.refresh_bindings()
 
     def close(self) -> None:
         """Stop listening to the current run: nothing it posts later is saved or shown."""
@@ -177,6 +200,7 @@ class RoundWorker:
         if not self.listens(message.run):
             return
         self.close()
+        self._refresh_keys()
         exits = self._app.exits
         if not exits.quitting:
             asked = exits.cancel_asked
@@ -189,6 +213,7 @@ class RoundWorker:
         """Tell the training screen; everything finished so far is saved."""
         if not self.listens(message.run):
             return
+        self._refresh_keys()
         for screen in self._following():
             screen.show_cancelled()
 
@@ -204,6 +229,7 @@ class RoundWorker:
         from engine.errors import WumpusError
 
         app = self._app
+        self._refresh_keys()
         for screen in self._following():
             screen.show_cancelled(failed=True)
         where = log_failure(app.store.folder, f"Round {round_index} failed:\n{details}")
@@ -232,7 +258,6 @@ class RoundWorker:
         from engine.errors import Cancelled
 
         app = self._app
-        worker = get_current_worker()
         losses: list[float] = []
 
         def progress(info: RoundProgress) -> None:
@@ -246,7 +271,7 @@ class RoundWorker:
                 session,
                 explainer_settings=explainer_settings,
                 progress=progress,
-                should_stop=lambda: worker.is_cancelled,
+                should_stop=run.stop_asked.is_set,
             )
             for advanced in stages:
                 run.offer(advanced)
@@ -259,6 +284,13 @@ class RoundWorker:
             app.post_message(RoundFinished(run))
         finally:
             run.done.set()
+
+
+def start_warm_up() -> threading.Thread:
+    """Start `warm_up` in a daemon thread (an import under way never holds the exit)."""
+    thread = threading.Thread(target=warm_up, name="wumpus-warm-up", daemon=True)
+    thread.start()
+    return thread
 
 
 def warm_up() -> None:
