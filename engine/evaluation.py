@@ -7,11 +7,13 @@ is a handful of numpy operations; the env's step loop is the reference it is che
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from engine.evaluation_result import EvaluationResult
+from engine.errors import Cancelled
+from engine.evaluation_result import EvaluationResult, evaluation_work_problem
 from engine.model import OUTCOME_CODES, TabularModel
 from engine.planning import validate_policy
 from engine.world.config import WorldConfig
@@ -46,14 +48,27 @@ def _successor_table(model: TabularModel, policy: np.ndarray) -> _SuccessorTable
 
 
 def evaluate_policy(
-    config: WorldConfig, policy: np.ndarray, episodes: int = 1000, seed: int = 0
+    config: WorldConfig,
+    policy: np.ndarray,
+    episodes: int = 1000,
+    seed: int = 0,
+    *,
+    should_stop: Callable[[], bool] | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> EvaluationResult:
     """Sample `episodes` episodes of `policy[agent, monster]` with the ground-truth reward.
 
-    Returns mean return and outcome rates; deterministic for a seed.
+    Returns mean return and outcome rates; deterministic for a seed. Every episode advances
+    together one step at a time, so the work is done in chunks of one step: `should_stop()`
+    is asked before each (true raises `engine.errors.Cancelled`: a stage stops within one
+    step of every running episode), and `progress(fraction of the steps)` follows them.
+    Raises ValueError when `episodes` x `max_steps` is more than `MAX_EVALUATION_STEPS`.
     """
     if isinstance(episodes, bool) or not isinstance(episodes, int | np.integer) or episodes < 1:
         raise ValueError(f"episodes must be a positive whole number, got {episodes!r}")
+    problem = evaluation_work_problem(int(episodes), config.max_steps)
+    if problem is not None:
+        raise ValueError(problem)
     policy = validate_policy(config, policy)
     model = TabularModel.from_config(config)
     table = _successor_table(model, policy)
@@ -66,9 +81,13 @@ def evaluate_policy(
     outcome = np.zeros(episodes, dtype=np.int8)  # 0 = still running or timeout
     running = np.arange(episodes)
     reward, codes = model.entry_reward, model.outcome_code
-    for _ in range(config.max_steps):
+    for step in range(config.max_steps):
         if running.size == 0:
             break
+        if should_stop is not None and should_stop():
+            raise Cancelled("the evaluation was stopped")
+        if progress is not None:
+            progress(step / config.max_steps)
         s = state[running]
         draws = rng.random(running.size)
         k = (draws[:, None] >= table.cumulative[s]).sum(axis=1)

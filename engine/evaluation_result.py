@@ -1,8 +1,31 @@
-"""Outcome statistics of a policy, sampled (`evaluate_policy`) or exact (dynamic programming)."""
+"""Outcome statistics of a policy, sampled (`evaluate_policy`) or exact (dynamic programming),
+and the most sampling one evaluation may ask for."""
 
 from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
+
+MAX_EVALUATION_STEPS = 100_000_000
+"""Most episode-steps (episodes x the world's `max_steps`) one sampled evaluation may ask for.
+
+Why: each is within its own limit (10**6 episodes, 10**4 steps), yet a session asking for both
+ran the evaluation for hours. Sampling costs about 0.2 us per running episode-step here, so
+this bound is at most ~20 s even for a policy that never ends a game (a good one ends most of
+them in a few steps); 10**6 episodes of 100 steps still fit. The loop checks `should_stop` at
+every step, so the stage stops within one step of 10**6 episodes (~0.2 s) whatever it asked.
+"""
+
+
+def evaluation_work_problem(episodes: int, max_steps: int) -> str | None:
+    """Why `episodes` x `max_steps` is too much for one evaluation, or None when it fits."""
+    work = episodes * max_steps
+    if work <= MAX_EVALUATION_STEPS:
+        return None
+    return (
+        f"{episodes:,} evaluation episodes of up to {max_steps:,} steps is {work:,} "
+        f"episode-steps, more than the {MAX_EVALUATION_STEPS:,} one evaluation may sample; "
+        "ask for fewer episodes or a lower max_steps"
+    )
 
 
 class EvaluationResult(BaseModel):

@@ -311,8 +311,16 @@ def _evaluate(run: _Run) -> Changes:
     else:
         episodes = run.options.episodes or run.session.loop.episodes
         seed = derive_seed(run.session.loop.seed, run.record.index, "evaluate")
-        run.report(Stage.EVALUATE, 0.0, f"Testing the agent in {episodes} games")
-        result = evaluate_policy(config, policy, episodes=episodes, seed=seed)
+        testing = f"Testing the agent in {episodes:,} games"
+        run.report(Stage.EVALUATE, 0.0, testing)
+        result = evaluate_policy(
+            config,
+            policy,
+            episodes=episodes,
+            seed=seed,
+            should_stop=run.stopped,
+            progress=lambda fraction: run.report(Stage.EVALUATE, fraction, testing),
+        )
         notes = run.pipeline_notes(
             evaluation_method="sampled", evaluation_seed=seed, evaluation_episodes=episodes
         )

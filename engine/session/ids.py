@@ -48,8 +48,12 @@ def check_session_id(text: str) -> str:
     return text
 
 
+SESSION_NAME_CHARS = 200
+"""Longest session name kept (a longer one keeps its first this many characters)."""
+
+
 def clean_name(name: str) -> str:
     """A session name fit to store and show: control characters removed, spaces trimmed."""
     spaced = "".join(" " if ch.isspace() else ch for ch in name)
     kept = "".join(ch for ch in spaced if unicodedata.category(ch)[0] != "C")
-    return " ".join(kept.split())[:200] or "Untitled session"
+    return " ".join(kept.split())[:SESSION_NAME_CHARS] or "Untitled session"

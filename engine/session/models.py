@@ -16,7 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from engine.demonstrations import Demonstration, now_iso
 from engine.explanation.types import Backend
 from engine.safe_field import SafeText
-from engine.session.ids import SESSION_ID_PATTERN
+from engine.session.ids import SESSION_ID_PATTERN, SESSION_NAME_CHARS
 from engine.session.replaced import replaced
 from engine.session.round_record import MAX_FREE_DEPTH as MAX_FREE_DEPTH
 from engine.session.round_record import Choice as Choice
@@ -190,7 +190,7 @@ class Session(BaseModel):
     """Version of the file format; files of older versions are migrated on load."""
     id: str = Field(pattern=SESSION_ID_PATTERN.pattern)
     """File-name-safe id, e.g. 'alice-3f9a1c'; the file is '<id>.json'."""
-    name: str = Field(min_length=1, max_length=200)
+    name: str = Field(min_length=1, max_length=SESSION_NAME_CHARS)
     """Name the user gave the session."""
     created_at: str = Field(default_factory=now_iso)
     """ISO 8601 time the session was created."""

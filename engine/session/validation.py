@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
+from engine.evaluation_result import evaluation_work_problem
 from engine.session.errors import SessionError, printable
 
 if TYPE_CHECKING:
@@ -33,6 +34,10 @@ class SessionContentError(ValueError):
 def check_session(session: Session) -> None:
     """Raise `SessionContentError` listing every cross-field problem of `session`."""
     problems: list[tuple[str, str]] = []
+    # Each within its own limit, together they may ask for an evaluation of hours.
+    too_much = evaluation_work_problem(session.loop.episodes, session.world.max_steps)
+    if too_much is not None:
+        problems.append(("loop.episodes", too_much))
     ncells = session.world.ncells
     cell_range = f"the {session.world.map_name} map has cells 0 to {ncells - 1}"
 

@@ -11,6 +11,7 @@ from textual.containers import Vertical
 from textual.widgets import Footer, Input, RadioSet, Static
 
 from engine.session import WorldSettings
+from engine.session.ids import SESSION_NAME_CHARS
 from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.choice_button import ChoiceButton
 from wumpus_tui.widgets.field_label import FieldLabel, mark_focused
@@ -58,6 +59,21 @@ class NewSessionScreen(WumpusScreen[None]):
                 "Press Enter to start your first demonstration (F1: the keys).", classes="hint"
             )
         yield Footer(compact=True)
+
+    def on_input_changed(self, event: Input.Changed) -> None:
+        """A name longer than a session keeps is cut here, and the form says so (a paste of
+        a megabyte was cut silently when the session was made)."""
+        if event.input.id != "name" or len(event.value) <= SESSION_NAME_CHARS:
+            return
+        event.input.value = event.value[:SESSION_NAME_CHARS]
+        if not self.query("#name-cut"):
+            note = (
+                f"Names keep their first {SESSION_NAME_CHARS} characters: the rest of what "
+                "was typed or pasted was left out."
+            )
+            self.query_one("#new-session", Vertical).mount(
+                Static(note, id="name-cut", classes="hint"), after=event.input
+            )
 
     def on_descendant_focus(self, event: events.DescendantFocus) -> None:
         """Put the `›` on the label of the field that now has the focus."""

@@ -23,11 +23,11 @@ from wumpus_tui.screens.base import WumpusScreen
 STAGES: tuple[tuple[Stage, str], ...] = (
     (Stage.SAMPLE, "Choosing the training games"),
     (Stage.TRAIN, "Learning what you rewarded"),
-    (Stage.EVALUATE, "Testing the agent in 1000 games"),
+    (Stage.EVALUATE, "Testing the agent in {games} games"),
     (Stage.ATTRIBUTE, "Measuring what matters to it"),
     (Stage.EXPLAIN, "Writing the explanation"),
 )
-"""The pipeline's stages as the screen lists them."""
+"""The pipeline's stages as the screen lists them (`{games}`: the session's own number)."""
 
 
 LOSS_LABEL = "Loss (lower: closer to your games)"
@@ -96,6 +96,11 @@ class TrainingScreen(WumpusScreen[None]):
         if self.wumpus.latest_progress is not None:
             self.show_progress(*self.wumpus.latest_progress)
 
+    def _games(self) -> str:
+        """The evaluation's games as the session asks for them, written out (1,000,000)."""
+        session = self.wumpus.session
+        return f"{session.loop.episodes:,}" if session is not None else "the test"
+
     def _draw_stages(self) -> None:
         lines = []
         for key, label in STAGES:
@@ -107,7 +112,7 @@ class TrainingScreen(WumpusScreen[None]):
                 mark = "▶"
             else:
                 mark = "·"
-            lines.append(f" {mark} {label}")
+            lines.append(f" {mark} {label.format(games=self._games())}")
         self.query_one("#stages", Static).update("\n".join(lines))
 
     def show_progress(self, info: RoundProgress, losses: Sequence[float]) -> None:
