@@ -11,13 +11,15 @@ from typing import ClassVar
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, VerticalScroll
-from textual.widgets import Footer, Markdown, Static
+from textual.widgets import Footer, Static
 
 from engine.session import RoundRecord
 from engine.stages import Stage
 from wumpus_tui.games import learned_from_line
+from wumpus_tui.markdown_budget import MARKDOWN_CHARS
 from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.session_edits import RoundChanged
+from wumpus_tui.widgets.budgeted_markdown import BudgetedMarkdown
 from wumpus_tui.widgets.round_history import RoundHistory
 from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, ShapChart
 from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
@@ -50,21 +52,8 @@ def metrics_line(record: RoundRecord) -> str:
     )
 
 
-SHOWN_MARKDOWN_CHARS = 40_000
-"""Longest explanation shown as markdown (issue 12: a stored 1.1 MB one took 19 s to draw)."""
-
-
-def shown_markdown(markdown: str) -> str:
-    """The explanation as shown: cut at `SHOWN_MARKDOWN_CHARS` with a note saying so."""
-    if len(markdown) <= SHOWN_MARKDOWN_CHARS:
-        return markdown
-    cut = markdown.rfind("\n", 0, SHOWN_MARKDOWN_CHARS)
-    cut = cut if cut > SHOWN_MARKDOWN_CHARS // 2 else SHOWN_MARKDOWN_CHARS
-    return (
-        markdown[:cut]
-        + f"\n\n*(The text is longer than {SHOWN_MARKDOWN_CHARS:,} characters; the rest is "
-        "in the session file.)*"
-    )
+SHOWN_MARKDOWN_CHARS = MARKDOWN_CHARS
+"""Longest explanation shown as markdown (its cost is bounded too: `markdown_budget`)."""
 
 
 SHOWN_ADVICE_CHARS = 500
@@ -138,8 +127,8 @@ class ResultsScreen(WumpusScreen[None]):
                     if advice:  # what to do first: the text below says why
                         lines = "\n".join(f"• {text}" for text in advice)
                         yield Static(f"Next time:\n{lines}", id="advice", markup=False)
-                    yield Markdown(
-                        shown_markdown(record.explanation.markdown),
+                    yield BudgetedMarkdown(  # cut by what it costs to draw, drawn in pages
+                        record.explanation.markdown,
                         id="explanation",
                         open_links=False,  # issue 12: links in replies are not followed
                     )
