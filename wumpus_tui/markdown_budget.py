@@ -72,26 +72,31 @@ class ShownMarkdown:
         return "".join(self.pages)
 
 
-def _line_cost(line: str) -> tuple[int, bool]:
-    """The most blocks `line` can start, and whether it starts a paragraph or heading at the
-    left margin (a place to begin a page) — outside code blocks."""
-    rest, cost = line, 0
+def _line_cost(line: str) -> tuple[int, str]:
+    """The most blocks `line` can start, and where a page may begin with it (outside code):
+    "paragraph" (after a blank line), "heading" or "item" (a top-level list item: a list cut
+    into pages draws the same bullets), else "" (inside a block)."""
+    rest, cost, markers = line, 0, 0
     while True:  # quote and list markers nest: "> - > 1. text" opens four blocks
         quote = _QUOTE.match(rest)
         if quote:
-            rest, cost = rest[quote.end() :], cost + 1
+            rest, cost, markers = rest[quote.end() :], cost + 1, markers + 2
             continue
         item = _ITEM.match(rest)
         if item:
-            rest, cost = rest[item.end() :], cost + LIST_ITEM_COST
+            rest, cost, markers = rest[item.end() :], cost + LIST_ITEM_COST, markers + 1
             continue
         break
     if _TABLE_ROW.match(rest) or (rest.count("|") >= 2 and cost == 0):
-        return cost + rest.count("|") + 1, False
-    nested = cost > 0 or line[:1].isspace()
+        return cost + rest.count("|") + 1, ""
+    at_margin = not line[:1].isspace()
+    if markers == 1 and at_margin:
+        return cost + (1 if rest.strip() else 0), "item"
+    if markers or not at_margin:
+        return cost + (1 if rest.strip() else 0), ""
     if _HEADING.match(rest):
-        return cost + 1, not nested
-    return cost + (1 if rest.strip() else 0), not nested and bool(rest.strip())
+        return 1, "heading"
+    return (1, "paragraph") if rest.strip() else (0, "")
 
 
 def budget_markdown(
@@ -131,9 +136,9 @@ def budget_markdown(
         elif stripped.startswith("    ") and after_blank and stripped.strip():
             cost = 1  # an indented code block (or a paragraph's continuation: counted alike)
         else:
-            cost, margin = _line_cost(stripped)
-            starts_page = margin and (after_blank or bool(_HEADING.match(stripped)))
-            if not after_blank and cost == 1 and margin and not _HEADING.match(stripped):
+            cost, start = _line_cost(stripped)
+            starts_page = start in ("heading", "item") or (start == "paragraph" and after_blank)
+            if start == "paragraph" and not after_blank:
                 cost = 0  # a paragraph's next line
         if spent + cost > budget:
             cut = over = True

@@ -31,11 +31,15 @@ class BudgetedMarkdown(Markdown):
         """What is drawn of it (its pages, whether it was cut)."""
         kwargs.setdefault("open_links", False)
         super().__init__(self.shown.pages[0], **kwargs)
+        self.first_drawn = asyncio.Event()
+        """Set once the first page is drawn (benchmarks measure what follows)."""
         self.all_drawn = asyncio.Event()
         """Set once every page is drawn (tests and benchmarks wait for it)."""
 
     def on_mount(self) -> None:
-        """Draw the other pages after the first (Textual's own mount draws the first)."""
+        """Draw the other pages after the first (Textual's own mount, awaited before this
+        handler runs, has drawn the first)."""
+        self.first_drawn.set()
         if len(self.shown.pages) == 1:
             self.all_drawn.set()
             return
