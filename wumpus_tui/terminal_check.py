@@ -8,7 +8,8 @@ nothing is changed. A terminal that only misreports itself can be told so, by th
 (`TERM=xterm-256color wumpus-tui`) or once for an SSH account (`SetEnv
 WUMPUS_TUI_ASSUME_TERMINAL=1` in its `Match` block), and the app then starts as usual. The
 command-line tools that print text (`sessions`, `experiment`, `export`, `study status`...)
-never ask: they work on any terminal.
+never ask: they work on any terminal. Nor does an app given another driver than the
+terminal's (`TEXTUAL_DRIVER`: textual-serve's browser page), whatever `TERM` says there.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ def terminal_refusal(environ: Mapping[str, str] | None = None) -> str | None:
     the terminal that cannot show anything else.
     """
     env = os.environ if environ is None else environ
+    if env.get("TEXTUAL_DRIVER"):  # drawn elsewhere (a browser), not on this terminal
+        return None
     term = env.get("TERM", "").strip().lower()
     if term not in CANNOT_SHOW or env.get(ASSUME_TERMINAL_VARIABLE, "").strip() == "1":
         return None

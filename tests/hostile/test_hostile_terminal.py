@@ -273,3 +273,14 @@ def test_a_dumb_terminal_said_to_be_able_starts_the_app(folder: Path) -> None:
         assert app.wait_gone() == 0
     finally:
         app.kill()
+
+
+def test_the_terminal_check_reads_only_term_and_its_overrides() -> None:
+    from wumpus_tui.terminal_check import terminal_refusal
+
+    assert terminal_refusal({"TERM": "xterm-256color"}) is None
+    assert terminal_refusal({}) is None  # no TERM at all: Textual's escapes are still right
+    assert terminal_refusal({"TERM": "DUMB"}) is not None
+    assert terminal_refusal({"TERM": "dumb", "WUMPUS_TUI_ASSUME_TERMINAL": "1"}) is None
+    # A browser tab (textual-serve sets the driver): the page draws, whatever TERM says.
+    assert terminal_refusal({"TERM": "dumb", "TEXTUAL_DRIVER": "textual_serve:Driver"}) is None
