@@ -22,6 +22,7 @@ import contextlib
 import select
 import sys
 import threading
+import time
 from typing import IO, Any
 
 from textual.drivers.linux_driver import LinuxDriver
@@ -29,6 +30,9 @@ from textual.message import Message
 
 HANGUP_POLL_SECONDS = 0.2
 """How often the watcher looks for a hangup (the app is told within this time)."""
+
+DRAIN_SECONDS = 5.0
+"""How long a terminal that takes no output (non-blocking, full) is waited for."""
 
 _GONE = select.POLLHUP | select.POLLERR | select.POLLNVAL
 
@@ -62,6 +66,9 @@ class GuardedOutput:
             return len(text)
         try:
             return self._file.write(text)
+        except BlockingIOError:  # a terminal left non-blocking (some SSH set-ups): it drains
+            self._drain()
+            return len(text)
         except (OSError, ValueError):
             self.failed = True
             return len(text)
@@ -72,8 +79,25 @@ class GuardedOutput:
             return
         try:
             self._file.flush()
+        except BlockingIOError:
+            self._drain()
         except (OSError, ValueError):
             self.failed = True
+
+    def _drain(self) -> None:
+        """Wait for a full, non-blocking terminal to take the rest; one that never does (in
+        `DRAIN_SECONDS`) or fails is given up (a frame may be drawn badly, never twice)."""
+        deadline = time.monotonic() + DRAIN_SECONDS
+        while time.monotonic() < deadline:
+            time.sleep(0.01)
+            try:
+                self._file.flush()
+                return
+            except BlockingIOError:
+                continue
+            except (OSError, ValueError):
+                break
+        self.failed = True
 
     def fileno(self) -> int:
         """The terminal's file descriptor."""
@@ -115,10 +139,11 @@ class TerminalDriver(LinuxDriver):
         """Textual's start, then the hangup watcher (not again on a terminal already gone)."""
         if self.terminal_gone or terminal_hung_up(self.fileno):
             self._gone.set()
+            self.send_message(TerminalDriver.Closed())  # nobody to draw for: the App leaves
             return
         super().start_application_mode()
+        self._watching.set()  # a watcher still running since a suspend carries on
         if self._watcher is None or not self._watcher.is_alive():
-            self._watching.set()
             self._watcher = threading.Thread(
                 target=self._watch, name="wumpus-hangup-watch", daemon=True
             )

@@ -284,3 +284,61 @@ def test_the_terminal_check_reads_only_term_and_its_overrides() -> None:
     assert terminal_refusal({"TERM": "dumb", "WUMPUS_TUI_ASSUME_TERMINAL": "1"}) is None
     # A browser tab (textual-serve sets the driver): the page draws, whatever TERM says.
     assert terminal_refusal({"TERM": "dumb", "TEXTUAL_DRIVER": "textual_serve:Driver"}) is None
+
+
+class FlakyTerminal:
+    """A terminal file whose writes fail as `errors` says, in turn (None: succeeds)."""
+
+    def __init__(self, *errors: OSError | None) -> None:
+        self.errors = list(errors)
+        self.written: list[str] = []
+
+    def write(self, text: str) -> int:
+        error = self.errors.pop(0) if self.errors else None
+        if error is not None:
+            raise error
+        self.written.append(text)
+        return len(text)
+
+    def flush(self) -> None:
+        error = self.errors.pop(0) if self.errors else None
+        if error is not None:
+            raise error
+
+    def fileno(self) -> int:
+        return 2
+
+
+def test_a_dead_terminal_never_stops_the_output_thread() -> None:
+    import errno
+
+    from wumpus_tui.terminal_driver import GuardedOutput
+
+    dead = GuardedOutput(FlakyTerminal(OSError(errno.EIO, "Input/output error")))  # type: ignore[arg-type]
+    assert dead.write("\x1b[?1049l") == len("\x1b[?1049l")  # swallowed, not raised
+    dead.flush()
+    assert dead.failed
+    dead.write("more")  # dropped from now on
+    assert dead._file.written == []  # type: ignore[attr-defined]
+
+
+def test_a_full_non_blocking_terminal_is_waited_for_not_given_up() -> None:
+    from wumpus_tui.terminal_driver import GuardedOutput
+
+    busy = FlakyTerminal(None, BlockingIOError(), BlockingIOError(), None)
+    output = GuardedOutput(busy)  # type: ignore[arg-type]
+    output.write("frame")
+    output.flush()  # EAGAIN twice, then it drains
+    assert not output.failed
+    assert busy.written == ["frame"]
+
+
+def test_the_app_draws_through_the_terminal_driver_on_posix() -> None:
+    from textual.drivers.linux_driver import LinuxDriver
+
+    from tests.tui.conftest import build_app
+    from wumpus_tui.terminal_driver import TerminalDriver
+
+    driver_class = build_app(None).get_driver_class()  # type: ignore[arg-type]
+    assert issubclass(driver_class, LinuxDriver)
+    assert driver_class is TerminalDriver
