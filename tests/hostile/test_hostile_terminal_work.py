@@ -193,3 +193,22 @@ async def test_a_megabyte_pasted_into_the_name_says_it_was_cut(sessions_dir: Pat
         assert app.session is not None
         assert app.session.name == "x" * SESSION_NAME_CHARS
         await pilot.press("q")
+
+
+async def test_a_round_that_will_not_stop_never_keeps_the_process_alive(
+    sessions_dir: Path,
+) -> None:
+    import threading
+
+    saved_session(sessions_dir, demonstrations=15)
+    gate = threading.Event()
+    app = build_app(sessions_dir, round_runner=fake_round_runner(gate=gate))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("enter")  # resume: trains, held at the gate
+        assert app.round_running
+        rounds = [thread for thread in threading.enumerate() if thread.name == "wumpus-round"]
+        # Not in asyncio's executor, which the interpreter would wait for at exit.
+        assert rounds and all(thread.daemon for thread in rounds)
+        assert app.rounds.thread_alive
+        await pilot.press("q")
+    gate.set()
