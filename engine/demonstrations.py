@@ -7,14 +7,34 @@ are frozen pydantic models that serialise to the session file's documented keys.
 from __future__ import annotations
 
 from datetime import UTC, datetime
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
 Outcome = Literal["goal", "hole", "eaten", "timeout"]
 """How an episode ended (DESIGN §3)."""
 
 DemonstrationSource = Literal["human", "naive", "optimal", "corrective"]
+
+
+def _iso_time(value: str) -> str:
+    """`value` if it is an ISO 8601 time (or date), else ValueError in plain words."""
+    try:
+        datetime.fromisoformat(value)
+    except ValueError:
+        shown = repr(value) if len(value) <= 40 else repr(value[:37]) + "..."
+        raise ValueError(
+            f"{shown} is not an ISO 8601 time such as 2025-01-31T09:00:00+00:00"
+        ) from None
+    return value
+
+
+IsoTime = Annotated[str, AfterValidator(_iso_time)]
+"""A time as ISO 8601 text (`now_iso`'s form), nothing else.
+
+Why: times come from files and are exported to study tables; a free string there carried
+terminal escapes (an OSC 52 clipboard write printed by `cat`) and spreadsheet formulas. A
+time that parses as a time can carry neither."""
 
 
 class Step(BaseModel):
@@ -57,7 +77,7 @@ class Demonstration(BaseModel):
         alias="return", allow_inf_nan=False, description="sum of the steps' rewards"
     )
     source: DemonstrationSource = "human"
-    created_at: str | None = Field(default=None, description="ISO 8601 time it was finished")
+    created_at: IsoTime | None = Field(default=None, description="ISO 8601 time it was finished")
     excluded: bool = Field(
         default=False,
         description="the demonstrator excluded this game from learning: it is kept in the "

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+RATE_SUM_TOLERANCE = 1e-6
+"""How far from 1 the four outcome rates may sum (rounding of exact evaluations)."""
 
 
 class EvaluationResult(BaseModel):
@@ -20,3 +23,14 @@ class EvaluationResult(BaseModel):
     hole_rate: float = Field(ge=0.0, le=1.0)
     timeout_rate: float = Field(ge=0.0, le=1.0)
     episodes: int = Field(ge=0, description="sampled episodes; 0 means computed exactly")
+
+    @model_validator(mode="after")
+    def _rates_sum_to_one(self) -> EvaluationResult:
+        # Every game ends one of the four ways; rates summing to 4 showed as 100% each.
+        total = self.win_rate + self.eaten_rate + self.hole_rate + self.timeout_rate
+        if abs(total - 1.0) > RATE_SUM_TOLERANCE:
+            raise ValueError(
+                f"the four outcome rates sum to {total:.6g}; every game ends one of the four "
+                "ways, so they must sum to 1"
+            )
+        return self

@@ -33,6 +33,7 @@ from engine.explanation.reply import MalformedReply, parse_reply
 from engine.explanation.settings import ExplainerSettings
 from engine.explanation.structured import ServiceReply
 from engine.explanation.types import Backend, Check, Explanation
+from engine.redaction import redact_text
 
 logger = logging.getLogger(__name__)
 
@@ -250,8 +251,36 @@ class LLMExplainer:
             self.sleep(min(left, 0.1))
         raise_if_stopped(should_stop)
 
+    def _secrets(self) -> tuple[str, ...]:
+        """The keys this explainer sends (the environment's secrets are redacted too)."""
+        keys = (self.settings.gemini_api_key, self.settings.openai_api_key)
+        return tuple(key.reveal() for key in keys if key is not None)
+
+    def _received(self, explanation: Explanation, record: Mapping[str, Any]) -> Explanation:
+        """The service's explanation with what the backend recorded, validated (every string
+        `SafeText`) and with every key taken out of every string.
+
+        The one place a reply's text is redacted, before anything shows, logs, checks, saves
+        or exports it (a server that echoes the `Authorization` header into its reply showed
+        the key on the results screen). `model_validate`, not `model_copy(update=...)`: the
+        recorded model name is the server's text, and only validation makes it safe.
+        """
+        secrets = self._secrets()
+
+        def clean(value: Any) -> Any:
+            if isinstance(value, str):
+                return redact_text(value, secrets)
+            if isinstance(value, dict):
+                return {clean(key): clean(item) for key, item in value.items()}
+            if isinstance(value, (list, tuple)):
+                return [clean(item) for item in value]
+            return value
+
+        return Explanation.model_validate(clean({**explanation.model_dump(), **record}))
+
     def _fail(self, context: ExplanationContext, kind: str, message: str) -> Explanation:
-        """Log a plain message and return the offline fallback."""
+        """Log a plain message (keys redacted) and return the offline fallback."""
+        message = redact_text(message, self._secrets())
         logger.warning("explainer %s/%s: %s", self.backend, self.model, message)
         note = " The built-in explanation is shown instead."
         check = Check(kind=kind, message=message + note)  # type: ignore[arg-type]
@@ -308,6 +337,7 @@ class LLMExplainer:
                     "malformed",
                     f"The reply from {service} could not be used: {malformed}.",
                 )
+            explanation = self._received(explanation, record)
             figures = (context.evaluation, *reversed(context.previous))
             checks = check_explanation(explanation, context.summary, figures)
-            return explanation.model_copy(update={"checks": checks, **record})
+            return explanation.model_copy(update={"checks": checks})

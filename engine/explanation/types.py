@@ -13,6 +13,8 @@ Backend = Literal["offline", "gemini", "openai"]
 Assessment = Literal["right", "wrong", "unclear"]
 Change = Literal["closer", "farther", "more_weight", "less_weight"]
 CheckKind = Literal["contradiction", "failure_advice", "malformed", "information", "error"]
+ResponseFormat = Literal["json_schema", "json_object", "text", "response_schema"]
+"""How a structured reply was asked for (OpenAI-compatible forms, then Gemini's)."""
 
 
 class Recommendation(BaseModel):
@@ -56,7 +58,7 @@ class Explanation(BaseModel):
     fallback_from: Backend | None = Field(
         default=None, description="set when this offline text replaced a failed LLM reply"
     )
-    answered_model: str | None = Field(
+    answered_model: SafeText | None = Field(
         default=None,
         description="the model name the service answered with (it may differ from `model`, "
         "e.g. a dated version or an alias resolved); None for the offline explainer",
@@ -67,7 +69,7 @@ class Explanation(BaseModel):
     sampling_seed: int | None = Field(
         default=None, description="the sampling seed sent (OpenAI-compatible servers); None: none"
     )
-    response_format: str | None = Field(
+    response_format: ResponseFormat | None = Field(
         default=None,
         description="how the structured reply was asked for: 'json_schema', 'json_object' or "
         "'text' (OpenAI-compatible), 'response_schema' (Gemini); None for the offline explainer",

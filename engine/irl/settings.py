@@ -12,6 +12,28 @@ from typing import Any
 
 from engine.irl.reward_shape import RewardShape
 
+MAX_HIDDEN_SIZE = 1024
+"""Widest reward network: 5 → 1024 → 1024 → 1 holds about a million weights (4 MB). A file
+asking for 100,000 tried to allocate 40 GB."""
+
+MAX_ITERATIONS = 10_000
+"""Most Adam steps (and the most `min_iterations` and `patience`): 100 times the default. A
+file asking for 10**9 trained for ever."""
+
+MAX_DENSE_STATES = 2_500
+"""Largest world given a dense transition matrix (16x16's 2,305 states take 170 MB dense;
+the matrix grows with the square of the states)."""
+
+_LIMITS = {
+    "hidden_size": (1, MAX_HIDDEN_SIZE),
+    "max_iterations": (1, MAX_ITERATIONS),
+    "patience": (1, MAX_ITERATIONS),
+    "min_iterations": (0, MAX_ITERATIONS),
+    "dense_state_limit": (0, MAX_DENSE_STATES),
+}
+"""The whole-number settings and their bounds: the learner's, a session file's and any
+caller's (a session's stored settings are checked by these on load)."""
+
 
 @dataclass(frozen=True)
 class IRLSettings:
@@ -78,14 +100,12 @@ class IRLSettings:
         return replace(cls(time_never_pays=False, max_iterations=150), **changes)
 
     def __post_init__(self) -> None:
-        for name in ("hidden_size", "max_iterations", "patience"):
+        for name, (least, most) in _LIMITS.items():
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"{name} must be a whole number >= 1, got {value!r}")
-        for name in ("min_iterations", "dense_state_limit"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"{name} must be a whole number >= 0, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, int) or not least <= value <= most:
+                raise ValueError(
+                    f"{name} must be a whole number from {least} to {most:,}, got {value!r}"
+                )
         if not (math.isfinite(self.learning_rate) and self.learning_rate > 0):
             raise ValueError(f"learning_rate must be > 0, got {self.learning_rate!r}")
         names = ("weight_decay", "reward_spread", "tolerance", "progress_interval")

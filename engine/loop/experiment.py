@@ -24,6 +24,7 @@ from engine.loop.sampling import derive_seed
 from engine.loop.weights import FAILURE_WEIGHT, RECENCY_WEIGHT
 from engine.session.models import (
     MAX_EPISODES,
+    MAX_SEED,
     Condition,
     Learner,
     LoopSettings,
@@ -107,8 +108,11 @@ class ExperimentSettings:
             raise SettingError("slips", f"must be between 0 and 1, got {list(self.slips)}")
         if not self.seeds:
             raise SettingError("seeds", "needs at least one seed")
-        if any(seed < 0 for seed in self.seeds):
-            raise SettingError("seeds", f"must be whole numbers 0 or more, got {list(self.seeds)}")
+        if any(not 0 <= seed <= MAX_SEED for seed in self.seeds):  # what a session file holds
+            raise SettingError(
+                "seeds",
+                f"must be whole numbers 0 or more (at most {MAX_SEED}), got {list(self.seeds)}",
+            )
         for name in ("rounds", "sampled_demonstrations"):
             _check_count(self, name, 0)
         for name in ("episodes", "workers", "initial_demonstrations", "corrective_demonstrations"):

@@ -13,15 +13,16 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from engine.demonstrations import Demonstration, now_iso
+from engine.demonstrations import Demonstration, IsoTime, now_iso
 from engine.explanation.types import Backend
 from engine.safe_field import SafeText
 from engine.session.ids import SESSION_ID_PATTERN
 from engine.session.replaced import replaced
 from engine.session.round_record import MAX_FREE_DEPTH as MAX_FREE_DEPTH
+from engine.session.round_record import MAX_SEED as MAX_SEED
 from engine.session.round_record import Choice as Choice
 from engine.session.round_record import PipelineNotes as PipelineNotes
-from engine.session.round_record import RoundRecord
+from engine.session.round_record import RoundRecord, Seed
 from engine.session.round_record import ShapValues as ShapValues
 from engine.session.round_record import TrainingSettings as TrainingSettings
 from engine.session.round_record import check_plain_json as check_plain_json
@@ -88,7 +89,7 @@ class WorldSettings(BaseModel):
     """'random' (uniform over the track) or the monster's start cell."""
     max_steps: int = Field(default=100, ge=1, le=MAX_STEPS_LIMIT)
     """Episodes are truncated after this many steps (outcome 'timeout')."""
-    map_seed: int = 0
+    map_seed: Seed = 0
     """Seed of a generated map (ignored for 4x4 and 8x8)."""
 
     @field_validator("map_name")
@@ -146,7 +147,7 @@ class LoopSettings(BaseModel):
     """How the earlier demonstrations are drawn: 'uniform' or recency-weighted."""
     episodes: int = Field(default=1000, ge=1, le=MAX_EPISODES)
     """Episodes sampled to evaluate each round's policy on the true reward."""
-    seed: int = 0
+    seed: Seed = 0
     """Base seed of the session; each round's seeds derive from it and are stored."""
     learner: Learner = "people"
     """The reward learner: 'people' (time never pays, weighted games) or 'paper' (§5)."""
@@ -163,7 +164,7 @@ class Interview(BaseModel):
 
     answers: dict[str, SafeText] = Field(default_factory=dict)
     """Answer per question key; unanswered questions are absent."""
-    completed_at: str | None = None
+    completed_at: IsoTime | None = None
     """ISO 8601 time the interview was finished."""
 
     @field_validator("answers")
@@ -192,7 +193,7 @@ class Session(BaseModel):
     """File-name-safe id, e.g. 'alice-3f9a1c'; the file is '<id>.json'."""
     name: str = Field(min_length=1, max_length=200)
     """Name the user gave the session."""
-    created_at: str = Field(default_factory=now_iso)
+    created_at: IsoTime = Field(default_factory=now_iso)
     """ISO 8601 time the session was created."""
     condition: Condition = "explained"
     """Study condition: 'explained', 'shap-only' or 'none'."""

@@ -10,7 +10,8 @@ settings (`TrainingSettings`, the fields of `engine.irl.IRLSettings`) and the pi
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING, Any, Literal
+import re
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -28,6 +29,16 @@ Choice = Literal["correct", "finish"]
 
 MAX_FREE_DEPTH = 32
 """Deepest nesting allowed inside free-form values (`reward_network`)."""
+
+MAX_SEED = 2**63 - 1
+"""The largest seed a session may hold: a signed 64-bit integer, what numpy, torch and a
+Parquet column all take (a negative seed loaded and then failed when its round started)."""
+
+Seed = Annotated[int, Field(ge=0, le=MAX_SEED)]
+"""A seed: a whole number from 0 to `MAX_SEED`."""
+
+_NETWORK_KEY = re.compile(r"^[A-Za-z0-9_.]{1,64}$")
+"""A reward network's parameter names (torch's state-dict keys: '0.weight', '2.bias')."""
 
 
 def check_plain_json(value: Any) -> None:
@@ -102,7 +113,7 @@ class PipelineNotes(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    train_seed: int | None = None
+    train_seed: Seed | None = None
     """Seed reward learning ran with (the record's `seed`)."""
     iterations: int | None = Field(default=None, ge=0)
     """Adam steps reward learning took."""
@@ -110,7 +121,7 @@ class PipelineNotes(BaseModel):
     """Planning horizon T of the learned policy (the longest training game's length)."""
     evaluation_method: Literal["exact", "sampled"] | None = None
     """How the policy was tested: exactly (dynamic programming) or by sampled episodes."""
-    evaluation_seed: int | None = None
+    evaluation_seed: Seed | None = None
     """Seed of the sampled evaluation episodes."""
     evaluation_episodes: int | None = Field(default=None, ge=0)
     """Number of sampled evaluation episodes."""
@@ -165,11 +176,11 @@ class RoundRecord(BaseModel):
     """Ids of the demonstrations this round trained on."""
     sampled_ids: list[str] = Field(default_factory=list)
     """Ids drawn from earlier rounds into the training set (empty in round 0)."""
-    sample_seed: int | None = None
+    sample_seed: Seed | None = None
     """Seed of the draw of `sampled_ids` (None in round 0), so the draw can be repeated."""
     training_weights: dict[str, float] = Field(default_factory=dict)
     """Weight of each training demonstration, id → weight >= 0 (`demonstration_weights`)."""
-    seed: int = 0
+    seed: Seed = 0
     """Seed of training and evaluation for this round."""
     hyperparameters: TrainingSettings | None = None
     """The reward learner's settings the round was trained with (None until trained)."""
@@ -221,4 +232,8 @@ class RoundRecord(BaseModel):
     @classmethod
     def _plain_network(cls, value: dict[str, list[Any]] | None) -> dict[str, list[Any]] | None:
         check_plain_json(value)
+        for key in value or ():
+            if not _NETWORK_KEY.match(key):
+                shown = repr(key) if len(key) <= 40 else repr(key[:37]) + "..."
+                raise ValueError(f"{shown} is not a parameter name of the reward network")
         return value

@@ -98,6 +98,30 @@ def check_session(session: Session) -> None:
         raise SessionContentError(problems)
 
 
+def demonstration_problem(session: Session) -> tuple[str, str] | None:
+    """The first demonstration its own world could not have played, as (field, problem), or
+    None: a start off the map's start, a move the map does not allow, a monster off its
+    track, a reward or return the world does not give, games of another map.
+
+    Why: such a file loaded as "ready" and failed only when a round started, with the
+    learner's message and no file named. The world's own rule
+    (`engine.demonstration_checks`), run when a file is read (`codec.decode_session`), not on
+    every change: the app's games come from the world itself.
+    """
+    from engine.demonstration_checks import validate_demonstration
+    from engine.errors import DemonstrationError
+
+    if not session.demonstrations:
+        return None
+    config = session.world.to_config()
+    for i, demo in enumerate(session.demonstrations):
+        try:
+            validate_demonstration(config, demo)
+        except DemonstrationError as error:
+            return f"demonstrations[{i}]", str(error)
+    return None
+
+
 def _check_policy(
     field: str, policy: list[list[int]], ncells: int, problems: list[tuple[str, str]]
 ) -> None:

@@ -39,6 +39,11 @@ class WorldConfig:
             raise ValueError(f"max_steps must be a whole number, got {self.max_steps!r}")
         if self.max_steps < 1:
             raise ValueError(f"max_steps must be at least 1, got {self.max_steps}")
+        seed = self.map_seed
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            # Checked here, not by numpy ("expected non-negative integer", "SeedSequence
+            # expects int"), so `gymnasium.make(map_seed=-1)` is refused in plain words.
+            raise ValueError(f"map_seed must be a whole number 0 or more, got {seed!r}")
         world_map = get_world_map(self.map_name, self.map_seed)  # raises on unknown names
         if self.monster_start != "random":
             start = self.monster_start

@@ -37,12 +37,11 @@ PATH_TO_GOAL = ((1, 4), (1, 8), (2, 9), (1, 13), (2, 14), (2, 15))
 
 
 def _caught(agent: list[int], monster: list[int]) -> bool:
-    """The monster meets the agent (same cell, or the two swap cells in one step)."""
+    """The monster meets the agent: the same cell, or the agent steps onto the monster's cell
+    (caught before the monster moves on; a file with such a game is refused on load)."""
     if any(a == m for a, m in zip(agent, monster, strict=True)):
         return True
-    return any(
-        agent[t] == monster[t + 1] and agent[t + 1] == monster[t] for t in range(len(agent) - 1)
-    )
+    return any(agent[t + 1] == monster[t] for t in range(len(agent) - 1))
 
 
 def make_demo(index: int, round: int = 0, steps: int = 6, outcome: str = "goal") -> Demonstration:
@@ -70,6 +69,7 @@ def make_demo(index: int, round: int = 0, steps: int = 6, outcome: str = "goal")
         )
     )
     monster = [MONSTER_CYCLE[(phase + t) % len(MONSTER_CYCLE)] for t in range(steps + 1)]
+    monster[-1] = monster[-2]  # the game ends at G before the monster moves
     model = TabularModel.from_config(WorldConfig())
     made = [
         Step(

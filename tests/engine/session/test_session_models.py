@@ -132,7 +132,9 @@ def test_policy_shape_must_match_the_map() -> None:
     assert "15 rows, expected 16" in _error_of(data).problem
     data["world"]["map_name"] = "8x8"
     data["rounds"][0]["policy"] = [[0] * 64] * 64
-    decode_session(json.dumps(data).encode())  # the same file is fine on the 8x8 map
+    # The policy fits the 8x8 map now; the 4x4 games do not, and the file says which.
+    error = _error_of(data)
+    assert error.field == "demonstrations[0]" and "monster track" in error.problem, error
 
 
 def test_cells_of_an_8x8_map_are_allowed() -> None:
@@ -176,20 +178,13 @@ def test_union_alternatives_are_merged_into_one_plain_problem() -> None:
 
 
 def test_the_builders_games_could_have_been_played() -> None:
-    """conftest's games follow the world's rules (issue 13): the monster on its track moving
-    one adjacent cell a step, the agent moving as its executed action says, nobody caught."""
+    """conftest's games follow the world's rules (issue 13), by the rule a file is read by."""
     from conftest import make_demo, make_session
 
+    from engine.demonstration_checks import validate_demonstration
     from engine.world import WorldConfig
-    from engine.world.dynamics import monster_moves, move_table
 
-    world_map = WorldConfig().world_map
-    moves = move_table(world_map)
+    config = WorldConfig(slip=0.1)
     for demo in [make_demo(0), make_demo(1, steps=100), *make_session(15).demonstrations]:
-        states = list(demo.states())
-        for step, (agent, monster) in zip(demo.steps, states[1:], strict=False):
-            assert step.monster in world_map.track
-            assert monster in monster_moves(world_map, step.monster)
-            assert agent == moves[step.agent, step.executed_action]
-            assert agent != monster
-        assert demo.final_agent == world_map.goal
+        validate_demonstration(config, demo)
+        assert demo.final_agent == config.world_map.goal
