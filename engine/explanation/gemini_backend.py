@@ -14,6 +14,7 @@ from engine.explanation.llm import (
     ServiceFailure,
     failure_for_exception,
     failure_for_status,
+    reason_name,
 )
 from engine.explanation.reply import response_schema
 from engine.explanation.settings import ExplainerSettings
@@ -62,7 +63,7 @@ def gemini_request(settings: ExplainerSettings) -> Request:
                 "sampling_seed": settings.seed,
                 "response_format": "response_schema",
             }
-            return ServiceReply(response.text, record)
+            return ServiceReply(response.text, record, stop_reason=_stop_reason(response))
         except errors.APIError as error:
             headers = getattr(error.response, "headers", None)
             raise failure_for_status(SERVICE, error.code, headers, KEY_VARIABLE) from None
@@ -72,6 +73,38 @@ def gemini_request(settings: ExplainerSettings) -> Request:
             client.close()
 
     return request
+
+
+_SAFETY = {"SAFETY", "PROHIBITED_CONTENT", "BLOCKLIST", "SPII", "IMAGE_SAFETY"}
+_TOOLS = {"MALFORMED_FUNCTION_CALL", "UNEXPECTED_TOOL_CALL", "TOO_MANY_TOOL_CALLS"}
+_FINISHED = {"STOP", "FINISH_REASON_UNSPECIFIED", "NONE"}
+
+
+def _stop_reason(response: object) -> str | None:
+    """Why Gemini did not finish an answer (a blocked prompt, a safety block, the length
+    limit, a tool call), in plain words; None for a finished answer."""
+    feedback = getattr(response, "prompt_feedback", None)
+    blocked = getattr(feedback, "block_reason", None)
+    if blocked:
+        return f"Gemini blocked the prompt ({reason_name(blocked)}) and sent no answer"
+    candidates = getattr(response, "candidates", None)
+    if not candidates:
+        return "Gemini sent no answer (no candidates)"
+    finish = getattr(candidates[0], "finish_reason", None)
+    if finish is None:
+        return None
+    name = reason_name(finish)
+    if name in _FINISHED:
+        return None
+    if name in _SAFETY:
+        return f"Gemini's safety filter withheld the answer ({name})"
+    if name == "RECITATION":
+        return "Gemini withheld the answer: it repeated a source too closely (RECITATION)"
+    if name == "MAX_TOKENS":
+        return "the answer was cut off at the model's length limit (MAX_TOKENS)"
+    if name in _TOOLS:
+        return f"the model tried to call a tool instead of answering ({name})"
+    return f"the model stopped early ({name})"
 
 
 def gemini_explainer(settings: ExplainerSettings) -> LLMExplainer:

@@ -8,10 +8,17 @@ transport through public options (openai's `http_client`, google-genai's
 decodes gzip/deflate itself with a bounded decompressor, stops reading at `MAX_REPLY_BYTES`
 and raises once the deadline has passed. The caller also waits for the request with its own
 clock (`engine.explanation.llm`), so a cancel or the deadline never waits for a socket.
+
+The same transport is where two more rules live, for both SDKs at once: a redirect to another
+origin (scheme, host or port) is refused, never followed (Gemini re-sent its key, and OpenAI
+its whole prompt, to wherever a 302 or 307 pointed); and a server on this machine (loopback)
+is never reached through a proxy the environment names (HTTP_PROXY captured a local Ollama's
+requests, key and study data included).
 """
 
 from __future__ import annotations
 
+import ipaddress
 import time
 import zlib
 from collections.abc import Iterator
@@ -38,6 +45,55 @@ class DeadlinePassed(Exception):
 
 class UnreadableEncoding(Exception):
     """The service sent a content encoding this client did not ask for and cannot bound."""
+
+
+class RedirectRefused(Exception):
+    """The service answered with a redirect to another origin; it was not followed."""
+
+    def __init__(self, status: int, origin: str) -> None:
+        super().__init__(status, origin)
+        self.status = status
+        self.origin = origin
+        """The origin redirected to ('http://127.0.0.1:8081'): no path, query or user."""
+
+
+class ReplyCutShort(Exception):
+    """The reply body stopped before the length the service announced (Content-Length)."""
+
+    def __init__(self, announced: int, received: int, *, closed: bool) -> None:
+        super().__init__(announced, received, closed)
+        self.announced = announced
+        self.received = received
+        self.closed = closed
+        """True: the connection was closed; False: the server stopped sending and waited."""
+
+
+REDIRECT_STATUSES = (301, 302, 303, 307, 308)
+
+_DEFAULT_PORTS = {"http": 80, "https": 443}
+
+
+def _origin(url: httpx2.URL) -> tuple[str, str, int | None]:
+    """A URL's origin: scheme, host and port (the scheme's default port filled in)."""
+    scheme = url.scheme.lower()
+    return scheme, url.host.lower(), url.port or _DEFAULT_PORTS.get(scheme)
+
+
+def refused_redirect(request: httpx2.Request, response: httpx2.Response) -> RedirectRefused | None:
+    """A `RedirectRefused` if `response` redirects `request` to another origin, else None
+    (a redirect within the same origin may be followed: the key and prompt stay there)."""
+    location = response.headers.get("location")
+    if response.status_code not in REDIRECT_STATUSES or not location:
+        return None
+    try:
+        target = request.url.join(location)
+        scheme, host, port = _origin(target)
+    except Exception:  # a Location that is no URL: refused like a foreign one
+        return RedirectRefused(response.status_code, "an address that is not a valid URL")
+    if (scheme, host, port) == _origin(request.url):
+        return None
+    shown = f"[{host}]" if ":" in host else host
+    return RedirectRefused(response.status_code, f"{scheme}://{shown}:{port}")
 
 
 def _decoders(header: str) -> list[Any]:
@@ -86,15 +142,31 @@ def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> httpx
     deadline = time.monotonic() + timeout
 
     class BoundedStream(httpx2.SyncByteStream):
-        """The response body through `bounded_chunks`."""
+        """The response body through `bounded_chunks`; a body that stops short of its
+        Content-Length raises `ReplyCutShort` (what happened, not a bare timeout)."""
 
-        def __init__(self, inner: Any, decoders: list[Any]) -> None:
+        def __init__(self, inner: Any, decoders: list[Any], announced: int | None) -> None:
             self._inner = inner
             self._decoders = decoders
+            self._announced = announced
+            self._received = 0
+
+        def _counted(self) -> Iterator[bytes]:
+            try:
+                for chunk in self._inner:
+                    self._received += len(chunk)
+                    yield chunk
+            except Exception as error:
+                short = self._announced is not None and self._received < self._announced
+                if not short:
+                    raise
+                names = {cls.__name__ for cls in type(error).__mro__}
+                closed = not names & {"TimeoutException", "ReadTimeout", "TimeoutError"}
+                raise ReplyCutShort(self._announced or 0, self._received, closed=closed) from error
 
         def __iter__(self) -> Iterator[bytes]:
             yield from bounded_chunks(
-                iter(self._inner), self._decoders, deadline=deadline, max_bytes=max_bytes
+                self._counted(), self._decoders, deadline=deadline, max_bytes=max_bytes
             )
 
         def close(self) -> None:
@@ -117,12 +189,25 @@ def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> httpx
             if time.monotonic() > deadline:
                 raise DeadlinePassed
             request.headers["Accept-Encoding"] = "identity"
+            # No socket wait may outlast the deadline either (a server that sends part of its
+            # reply and then waits is then told apart from one that never answered).
+            left = max(0.01, deadline - time.monotonic())
+            limits = dict(request.extensions.get("timeout") or {})
+            for name in ("connect", "read", "write", "pool"):
+                limits[name] = left if limits.get(name) is None else min(limits[name], left)
+            request.extensions["timeout"] = limits
             response = self._transport_for(request.url).handle_request(request)
+            refused = refused_redirect(request, response)
+            if refused is not None:
+                response.close()
+                raise refused
             try:
                 decoders = _decoders(response.headers.get("content-encoding", ""))
             except UnreadableEncoding:
                 response.close()
                 raise
+            length = response.headers.get("content-length", "")
+            announced = int(length) if length.isdigit() and len(length) < 19 else None
             headers = [
                 (key, value)
                 for key, value in response.headers.raw
@@ -131,7 +216,7 @@ def bounded_transport(timeout: float, max_bytes: int = MAX_REPLY_BYTES) -> httpx
             return httpx2.Response(
                 response.status_code,
                 headers=headers,
-                stream=BoundedStream(response.stream, decoders),
+                stream=BoundedStream(response.stream, decoders, announced),
                 extensions=response.extensions,
             )
 
@@ -148,19 +233,35 @@ def environment_proxy(scheme: str, host: str) -> str | None:
     import urllib.request
 
     proxies = urllib.request.getproxies_environment()
-    if not proxies or urllib.request.proxy_bypass_environment(host, proxies):
+    if not proxies or is_loopback(host) or urllib.request.proxy_bypass_environment(host, proxies):
         return None
     return proxies.get(scheme) or proxies.get("all")
 
 
+def is_loopback(host: str) -> bool:
+    """True for this machine's own addresses: `localhost` (and `*.localhost`), 127.0.0.0/8,
+    ::1. Such a server is never reached through a proxy (it would see the key and the data)."""
+    name = host.strip("[]").rstrip(".").lower()
+    if name == "localhost" or name.endswith(".localhost"):
+        return True
+    try:
+        return ipaddress.ip_address(name).is_loopback
+    except ValueError:
+        return False
+
+
 def bound_reason(error: BaseException) -> BaseException | None:
-    """The bound (`ReplyTooLarge`, `DeadlinePassed`, `UnreadableEncoding`) behind `error`, if
-    an SDK wrapped one of ours in its own exception (walks `__cause__` and `__context__`)."""
+    """The bound (`ReplyTooLarge`, `DeadlinePassed`, `UnreadableEncoding`, `RedirectRefused`,
+    `ReplyCutShort`) behind `error`, if an SDK wrapped one of ours in its own exception
+    (walks `__cause__` and `__context__`)."""
     seen: set[int] = set()
     current: BaseException | None = error
     while current is not None and id(current) not in seen:
-        if isinstance(current, (ReplyTooLarge, DeadlinePassed, UnreadableEncoding)):
+        if isinstance(current, _BOUNDS):
             return current
         seen.add(id(current))
         current = current.__cause__ or current.__context__
     return None
+
+
+_BOUNDS = (ReplyTooLarge, DeadlinePassed, UnreadableEncoding, RedirectRefused, ReplyCutShort)

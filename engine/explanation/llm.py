@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import importlib
 import logging
+import re
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -24,6 +25,8 @@ from engine.explanation.context import ExplanationContext, build_prompt
 from engine.explanation.http_bounds import (
     MAX_REPLY_BYTES,
     DeadlinePassed,
+    RedirectRefused,
+    ReplyCutShort,
     ReplyTooLarge,
     UnreadableEncoding,
     bound_reason,
@@ -87,6 +90,19 @@ def retry_after_seconds(headers: Mapping[str, str] | None) -> float | None:
     return max(0.0, moment.timestamp() - time.time())
 
 
+def seconds_text(seconds: float) -> str:
+    """A time limit as people say it: "20 seconds", "1.5 seconds", "17 seconds" (never
+    "16.6948": what is left of a budget is rarely a round number)."""
+    shown = f"{seconds:.0f}" if seconds >= 10 else f"{seconds:.2g}"
+    return f"{shown} second" + ("" if shown == "1" else "s")
+
+
+def reason_name(value: object) -> str:
+    """A service's reason code (an SDK enum or its text) as a short, safe name: 'SAFETY'."""
+    name = getattr(value, "name", None) or str(value)
+    return re.sub(r"[^A-Za-z0-9_]", "", name)[:40] or "unknown"
+
+
 def _capitalised(service: str) -> str:
     """The service's name at the start of a sentence ("the language model server" -> "The ...")."""
     return service[:1].upper() + service[1:]
@@ -148,16 +164,37 @@ def failure_for_exception(service: str, error: BaseException, timeout: float) ->
         )
     if isinstance(bound, DeadlinePassed):
         return ServiceFailure(
-            f"{name} did not finish within {timeout:.3g} seconds.", retryable=True
+            f"{name} did not finish its reply within {seconds_text(timeout)}.", retryable=True
+        )
+    if isinstance(bound, RedirectRefused):
+        return ServiceFailure(
+            f"{name} answered with a redirect (HTTP {bound.status}) to another address, "
+            f"{bound.origin}. Redirects to another address are never followed, so neither the "
+            "prompt nor the key was sent there; if that address is the right one, set the "
+            "base URL to it.",
+            retryable=False,
+        )
+    if isinstance(bound, ReplyCutShort):
+        how = "closed the connection" if bound.closed else "stopped sending"
+        return ServiceFailure(
+            f"{name} {how} partway through its reply: it announced {bound.announced:,} bytes "
+            f"and sent {bound.received:,}. The reply was not used.",
+            retryable=True,
         )
     names = {cls.__name__ for cls in type(error).__mro__}
+    if "TooManyRedirects" in names:
+        return ServiceFailure(
+            f"{name} redirected the request in a loop; it was given up.", retryable=False
+        )
     if names & {"InvalidURL", "UnsupportedProtocol", "LocalProtocolError"}:
         return ServiceFailure(
             f"The address of {service} is not a valid URL: check its base URL setting.",
             retryable=False,
         )
     if names & {"TimeoutException", "APITimeoutError", "ReadTimeout", "TimeoutError"}:
-        return ServiceFailure(f"{name} did not answer within {timeout:g} seconds.", retryable=True)
+        return ServiceFailure(
+            f"{name} did not answer within {seconds_text(timeout)}.", retryable=True
+        )
     if names & {"TransportError", "APIConnectionError", "ConnectionError", "OSError"}:
         return ServiceFailure(
             f"Could not reach {service}: the network or the server is down, or the connection "
@@ -231,7 +268,8 @@ class LLMExplainer:
             raise_if_stopped(should_stop)
             if time.monotonic() > end:
                 raise ServiceFailure(
-                    f"{_capitalised(service)} did not finish within {timeout:.3g} seconds.",
+                    f"{_capitalised(service)} did not finish its reply within "
+                    f"{seconds_text(timeout)}.",
                     retryable=True,
                 )
         error = outcome.get("error")
@@ -321,8 +359,9 @@ class LLMExplainer:
                 continue
             raise_if_stopped(should_stop)
             record: dict = {}
+            stop_reason = None
             if isinstance(text, ServiceReply):  # issue 14: how it was asked, who answered
-                text, record = text.text, text.record
+                text, record, stop_reason = text.text, text.record, text.stop_reason
             try:
                 explanation = parse_reply(
                     text,
@@ -332,10 +371,12 @@ class LLMExplainer:
                 )
             except MalformedReply as malformed:
                 service = SERVICE_NAMES.get(self.backend, self.backend)
+                # Why the service stopped (a refusal, a safety block, the length limit) says
+                # more than what is missing from the text ("empty", "not a JSON object").
                 return self._fail(
                     context,
                     "malformed",
-                    f"The reply from {service} could not be used: {malformed}.",
+                    f"The reply from {service} could not be used: {stop_reason or malformed}.",
                 )
             explanation = self._received(explanation, record)
             figures = (context.evaluation, *reversed(context.previous))

@@ -22,6 +22,7 @@ from engine.explanation.llm import (
     ServiceFailure,
     failure_for_exception,
     failure_for_status,
+    reason_name,
 )
 from engine.explanation.settings import ExplainerSettings
 from engine.explanation.structured import ServiceReply, openai_response_format
@@ -116,9 +117,40 @@ def openai_request(settings: ExplainerSettings) -> Request:
                 raise failure_for_exception(SERVICE, error, timeout) from None
             finally:
                 client.close()
-            return ServiceReply(_content(completion), _record(completion, form, sampling))
+            return ServiceReply(
+                _content(completion),
+                _record(completion, form, sampling),
+                stop_reason=_stop_reason(completion),
+            )
 
     return request
+
+
+_FINISH_WORDS = {
+    "length": "the answer was cut off at the model's length limit (finish reason 'length')",
+    "content_filter": "the server's content filter withheld the answer",
+    "tool_calls": "the model asked to call a tool instead of answering",
+    "function_call": "the model asked to call a function instead of answering",
+}
+"""Chat Completions' `finish_reason`s that mean no finished answer, in plain words."""
+
+
+def _stop_reason(completion: Any) -> str | None:
+    """Why the server did not finish an answer (a refusal, a tool call, the length limit, a
+    content filter), in plain words; None for a finished answer."""
+    choices = getattr(completion, "choices", None)
+    if not choices:
+        return "the server sent no answer (no choices)"
+    choice = choices[0]
+    message = getattr(choice, "message", None)
+    if getattr(message, "refusal", None):
+        return "the model refused to answer"
+    if getattr(message, "tool_calls", None) or getattr(message, "function_call", None):
+        return _FINISH_WORDS["tool_calls"]
+    reason = getattr(choice, "finish_reason", None)
+    if not isinstance(reason, str) or reason in ("", "stop"):
+        return None
+    return _FINISH_WORDS.get(reason, f"the model stopped early ({reason_name(reason)})")
 
 
 def _content(completion: Any) -> str | None:

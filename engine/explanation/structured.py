@@ -40,12 +40,15 @@ REPLY_SCHEMA_NAME = "explanation_reply"
 
 @dataclass(frozen=True)
 class ServiceReply:
-    """A backend's answer: the reply text, and what the explanation should record about how
-    it was asked and who answered (`Explanation` fields: `answered_model`, `temperature`,
-    `sampling_seed`, `response_format`)."""
+    """A backend's answer: the reply text, what the explanation should record about how it
+    was asked and who answered (`Explanation` fields: `answered_model`, `temperature`,
+    `sampling_seed`, `response_format`), and why the service stopped if it did not finish."""
 
     text: str | None
     record: dict[str, Any] = field(default_factory=dict)
+    stop_reason: str | None = None
+    """Why the service stopped, in plain words, when it did not finish an answer (a refusal,
+    a safety block, a tool call, the length limit); None for a finished answer."""
 
 
 class InvalidReply(ValueError):

@@ -52,7 +52,8 @@ def gzip_bomb(decoded: int, layers: int = 2) -> bytes:
 class HostileServer:
     """`mode`: 'drip' (one byte every `interval`), 'chunked' (an endless chunked reply),
     'bomb' (a gzip bomb, `Content-Encoding: gzip, gzip`), 'flood' (a `size`-byte reply),
-    'reply' (the API's reply holding `text`)."""
+    'reply' (the API's reply holding `text`), 'short-close' and 'short-hold' (a reply 5,000
+    bytes shorter than its Content-Length, then the connection closed, or held open)."""
 
     mode: str
     api: str = "openai"
@@ -116,6 +117,12 @@ class HostileServer:
                 + f"Content-Length: {len(self.bomb)}\r\n\r\n".encode()
                 + self.bomb
             )
+        elif self.mode in ("short-close", "short-hold"):  # a lying Content-Length
+            payload = api_body(self.api, "z" * 2000)
+            lie = f"Content-Length: {len(payload) + 5000}\r\n\r\n".encode()
+            send(ok + lie + payload)
+            if self.mode == "short-hold":
+                self.stop.wait(MAX_SECONDS)
         elif self.mode == "flood":
             payload = api_body(self.api, "y" * self.size)
             send(ok + f"Content-Length: {len(payload)}\r\n\r\n".encode() + payload)
