@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import importlib
 import logging
+import re
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -24,6 +25,8 @@ from engine.explanation.context import ExplanationContext, build_prompt
 from engine.explanation.http_bounds import (
     MAX_REPLY_BYTES,
     DeadlinePassed,
+    RedirectRefused,
+    ReplyCutShort,
     ReplyTooLarge,
     UnreadableEncoding,
     bound_reason,
@@ -33,6 +36,7 @@ from engine.explanation.reply import MalformedReply, parse_reply
 from engine.explanation.settings import ExplainerSettings
 from engine.explanation.structured import ServiceReply
 from engine.explanation.types import Backend, Check, Explanation
+from engine.redaction import redact_text
 
 logger = logging.getLogger(__name__)
 
@@ -84,6 +88,19 @@ def retry_after_seconds(headers: Mapping[str, str] | None) -> float | None:
     except (TypeError, ValueError):
         return None
     return max(0.0, moment.timestamp() - time.time())
+
+
+def seconds_text(seconds: float) -> str:
+    """A time limit as people say it: "20 seconds", "1.5 seconds", "17 seconds" (never
+    "16.6948": what is left of a budget is rarely a round number)."""
+    shown = f"{seconds:.0f}" if seconds >= 10 else f"{seconds:.2g}"
+    return f"{shown} second" + ("" if shown == "1" else "s")
+
+
+def reason_name(value: object) -> str:
+    """A service's reason code (an SDK enum or its text) as a short, safe name: 'SAFETY'."""
+    name = getattr(value, "name", None) or str(value)
+    return re.sub(r"[^A-Za-z0-9_]", "", name)[:40] or "unknown"
 
 
 def _capitalised(service: str) -> str:
@@ -147,16 +164,37 @@ def failure_for_exception(service: str, error: BaseException, timeout: float) ->
         )
     if isinstance(bound, DeadlinePassed):
         return ServiceFailure(
-            f"{name} did not finish within {timeout:.3g} seconds.", retryable=True
+            f"{name} did not finish its reply within {seconds_text(timeout)}.", retryable=True
+        )
+    if isinstance(bound, RedirectRefused):
+        return ServiceFailure(
+            f"{name} answered with a redirect (HTTP {bound.status}) to another address, "
+            f"{bound.origin}. Redirects to another address are never followed, so neither the "
+            "prompt nor the key was sent there; if that address is the right one, set the "
+            "base URL to it.",
+            retryable=False,
+        )
+    if isinstance(bound, ReplyCutShort):
+        how = "closed the connection" if bound.closed else "stopped sending"
+        return ServiceFailure(
+            f"{name} {how} partway through its reply: it announced {bound.announced:,} bytes "
+            f"and sent {bound.received:,}. The reply was not used.",
+            retryable=True,
         )
     names = {cls.__name__ for cls in type(error).__mro__}
+    if "TooManyRedirects" in names:
+        return ServiceFailure(
+            f"{name} redirected the request in a loop; it was given up.", retryable=False
+        )
     if names & {"InvalidURL", "UnsupportedProtocol", "LocalProtocolError"}:
         return ServiceFailure(
             f"The address of {service} is not a valid URL: check its base URL setting.",
             retryable=False,
         )
     if names & {"TimeoutException", "APITimeoutError", "ReadTimeout", "TimeoutError"}:
-        return ServiceFailure(f"{name} did not answer within {timeout:g} seconds.", retryable=True)
+        return ServiceFailure(
+            f"{name} did not answer within {seconds_text(timeout)}.", retryable=True
+        )
     if names & {"TransportError", "APIConnectionError", "ConnectionError", "OSError"}:
         return ServiceFailure(
             f"Could not reach {service}: the network or the server is down, or the connection "
@@ -230,7 +268,8 @@ class LLMExplainer:
             raise_if_stopped(should_stop)
             if time.monotonic() > end:
                 raise ServiceFailure(
-                    f"{_capitalised(service)} did not finish within {timeout:.3g} seconds.",
+                    f"{_capitalised(service)} did not finish its reply within "
+                    f"{seconds_text(timeout)}.",
                     retryable=True,
                 )
         error = outcome.get("error")
@@ -250,8 +289,36 @@ class LLMExplainer:
             self.sleep(min(left, 0.1))
         raise_if_stopped(should_stop)
 
+    def _secrets(self) -> tuple[str, ...]:
+        """The keys this explainer sends (the environment's secrets are redacted too)."""
+        keys = (self.settings.gemini_api_key, self.settings.openai_api_key)
+        return tuple(key.reveal() for key in keys if key is not None)
+
+    def _received(self, explanation: Explanation, record: Mapping[str, Any]) -> Explanation:
+        """The service's explanation with what the backend recorded, validated (every string
+        `SafeText`) and with every key taken out of every string.
+
+        The one place a reply's text is redacted, before anything shows, logs, checks, saves
+        or exports it (a server that echoes the `Authorization` header into its reply showed
+        the key on the results screen). `model_validate`, not `model_copy(update=...)`: the
+        recorded model name is the server's text, and only validation makes it safe.
+        """
+        secrets = self._secrets()
+
+        def clean(value: Any) -> Any:
+            if isinstance(value, str):
+                return redact_text(value, secrets)
+            if isinstance(value, dict):
+                return {clean(key): clean(item) for key, item in value.items()}
+            if isinstance(value, (list, tuple)):
+                return [clean(item) for item in value]
+            return value
+
+        return Explanation.model_validate(clean({**explanation.model_dump(), **record}))
+
     def _fail(self, context: ExplanationContext, kind: str, message: str) -> Explanation:
-        """Log a plain message and return the offline fallback."""
+        """Log a plain message (keys redacted) and return the offline fallback."""
+        message = redact_text(message, self._secrets())
         logger.warning("explainer %s/%s: %s", self.backend, self.model, message)
         note = " The built-in explanation is shown instead."
         check = Check(kind=kind, message=message + note)  # type: ignore[arg-type]
@@ -292,8 +359,9 @@ class LLMExplainer:
                 continue
             raise_if_stopped(should_stop)
             record: dict = {}
+            stop_reason = None
             if isinstance(text, ServiceReply):  # issue 14: how it was asked, who answered
-                text, record = text.text, text.record
+                text, record, stop_reason = text.text, text.record, text.stop_reason
             try:
                 explanation = parse_reply(
                     text,
@@ -303,11 +371,14 @@ class LLMExplainer:
                 )
             except MalformedReply as malformed:
                 service = SERVICE_NAMES.get(self.backend, self.backend)
+                # Why the service stopped (a refusal, a safety block, the length limit) says
+                # more than what is missing from the text ("empty", "not a JSON object").
                 return self._fail(
                     context,
                     "malformed",
-                    f"The reply from {service} could not be used: {malformed}.",
+                    f"The reply from {service} could not be used: {stop_reason or malformed}.",
                 )
+            explanation = self._received(explanation, record)
             figures = (context.evaluation, *reversed(context.previous))
             checks = check_explanation(explanation, context.summary, figures)
-            return explanation.model_copy(update={"checks": checks, **record})
+            return explanation.model_copy(update={"checks": checks})
