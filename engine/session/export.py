@@ -2,13 +2,15 @@
 
 `rounds` has one row per session and round (settings, condition, learner, outcome rates,
 mean return, the Shapley summary per feature, rating, fallbacks, explainer and model);
-`demonstrations` one row per game (outcome, length, round, excluded, source); `interview` one
+`demonstrations` one row per game (its number as the person saw it, outcome, length, round,
+excluded, source); `interview` one
 row per session and answered question. CSV is always written (stdlib `csv`); Parquet needs
 pyarrow (`pip install 'wumpus-tui[parquet]'`). A file that cannot be read is listed in
 `StudyTables.skipped` and left out: one bad file never stops a study's export.
 
 Fields added by later schema versions (`excluded`, `learner`, the training weights) are read
-with defaults, so files from before and after them export alike.
+with defaults, so files from before and after them export alike; `confirm_endings` says
+whether a move that would end a game asked first (false for files from before the question).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ _SETTINGS_COLUMNS = (
     "sampling",
     "failure_weight",
     "recency_weight",
+    "confirm_endings",
     "map_name",
     "slip",
     "monster_start",
@@ -81,6 +84,7 @@ DEMONSTRATION_COLUMNS: tuple[str, ...] = (
     "learner",
     "slip",
     "demonstration_id",
+    "game",
     "round",
     "source",
     "outcome",
@@ -90,7 +94,8 @@ DEMONSTRATION_COLUMNS: tuple[str, ...] = (
     "trained_in_rounds",
     "created_at",
 )
-"""Columns of the demonstrations table; `trained_in_rounds` lists rounds as "0;1"."""
+"""Columns of the demonstrations table; `game` is the number the person saw ("game 9": the
+session's ninth, left-out games counted); `trained_in_rounds` lists rounds as "0;1"."""
 
 INTERVIEW_COLUMNS: tuple[str, ...] = (
     "session_id",
@@ -171,6 +176,7 @@ def _settings(session: Session) -> dict[str, Any]:
         "sampling": loop.sampling,
         "failure_weight": getattr(loop, "failure_weight", None),
         "recency_weight": getattr(loop, "recency_weight", None),
+        "confirm_endings": loop.confirm_endings,
         "map_name": world.map_name,
         "slip": world.slip,
         "monster_start": str(world.monster_start),
@@ -236,6 +242,7 @@ def demonstration_rows(session: Session) -> list[dict[str, Any]]:
             "learner": getattr(session.loop, "learner", "paper"),
             "slip": session.world.slip,
             "demonstration_id": demo.id,
+            "game": number,
             "round": demo.round,
             "source": demo.source,
             "outcome": demo.outcome,
@@ -245,7 +252,7 @@ def demonstration_rows(session: Session) -> list[dict[str, Any]]:
             "trained_in_rounds": ";".join(trained.get(demo.id, [])),
             "created_at": demo.created_at,
         }
-        for demo in session.demonstrations
+        for number, demo in enumerate(session.demonstrations, start=1)
     ]
 
 

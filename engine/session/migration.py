@@ -12,6 +12,8 @@ Version 2 added the learner of DESIGN §5: `loop.learner`, `failure_weight`, `re
 Version 3 split a round's free-form `hyperparameters` into two typed parts: the learner's
 settings stay under `hyperparameters` (null until trained), the pipeline's notes move to
 `rounds[].pipeline`, whose `stage_seconds` are keyed by the stage names of `stages_done`.
+Version 4 added `loop.confirm_endings` (a move that would end the game asks first); the
+games of an older file were played without that question, so it migrates as false.
 """
 
 from __future__ import annotations
@@ -99,7 +101,18 @@ def _v2_to_v3(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-MIGRATIONS: dict[int, Migration] = {0: _v0_to_v1, 1: _v1_to_v2, 2: _v2_to_v3}
+def _v3_to_v4(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 3 → 4: `loop.confirm_endings` is false, as those games were played."""
+    loop = data.get("loop")
+    if isinstance(loop, dict):
+        loop.setdefault("confirm_endings", False)
+    elif loop is None:
+        data["loop"] = {"confirm_endings": False}
+    data["schema_version"] = 4
+    return data
+
+
+MIGRATIONS: dict[int, Migration] = {0: _v0_to_v1, 1: _v1_to_v2, 2: _v2_to_v3, 3: _v3_to_v4}
 """MIGRATIONS[n] rewrites a version-n file into version n + 1."""
 
 

@@ -30,7 +30,7 @@ from engine.text_safety import safe_text
 if TYPE_CHECKING:
     from engine.world import WorldConfig
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 """The schema version this code writes; older files are migrated on load (`migration.py`)."""
 
 Condition = Literal["explained", "shap-only", "none"]
@@ -154,6 +154,12 @@ class LoopSettings(BaseModel):
     """Weight of a game that did not reach the goal (eaten, hole, timeout), learner 'people'."""
     recency_weight: float = Field(default=3.0, ge=0.0, le=1000.0, allow_inf_nan=False)
     """Weight multiplier of a corrective round's own new games, learner 'people'."""
+    confirm_endings: bool = True
+    """A person's move that would certainly end the game (into a hole, or onto the
+    monster's cell) asks first, and the same key again makes it (DESIGN §12): one wrong key
+    should not cost a game. The question is never a step of the demonstration, and the
+    world's slips still apply to the move once made. A researcher may switch it off (a
+    study's `loop` settings, or this field); files from before it were played without."""
 
 
 class Interview(BaseModel):

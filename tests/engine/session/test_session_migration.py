@@ -49,7 +49,9 @@ def test_current_version_passes_through() -> None:
     assert migrate(data) is data
 
 
-@pytest.mark.parametrize(("version", "words"), [(4, "newer Wumpus TUI"), (-1, "whole number")])
+@pytest.mark.parametrize(
+    ("version", "words"), [(SCHEMA_VERSION + 1, "newer Wumpus TUI"), (-1, "whole number")]
+)
 def test_bad_versions(version: int, words: str) -> None:
     with pytest.raises(SessionError, match=words) as info:
         migrate({"schema_version": version}, "/x/s.json")
@@ -69,7 +71,7 @@ def test_a_version1_file_says_it_was_trained_by_the_paper_learner(store: Session
     store.folder.mkdir(parents=True)
     (store.folder / "v1-000001.json").write_bytes(json.dumps(data).encode())
     session = store.load("v1-000001")
-    assert session.schema_version == 3 and session.loop.learner == "paper"
+    assert session.schema_version == SCHEMA_VERSION and session.loop.learner == "paper"
     for record in session.rounds:
         assert record.training_weights == dict.fromkeys(record.training_set, 1.0)
     assert not any(d.excluded for d in session.demonstrations)
@@ -101,7 +103,10 @@ def test_a_version2_round_gets_typed_settings_and_pipeline_notes(store: SessionS
     assert first.pipeline.stage_seconds == {Stage.SAMPLE: 0.0, Stage.TRAIN: 1.5}
     assert second.hyperparameters is None and second.pipeline.train_seed is None
     raw = json.loads(store.save(session).read_bytes())
-    assert raw["schema_version"] == 3 and "pipeline" not in raw["rounds"][0]["hyperparameters"]
+    assert (
+        raw["schema_version"] == SCHEMA_VERSION
+        and "pipeline" not in raw["rounds"][0]["hyperparameters"]
+    )
     assert raw["rounds"][0]["pipeline"]["stage_seconds"] == {"sampled": 0.0, "trained": 1.5}
 
 
@@ -114,3 +119,29 @@ def test_a_version2_round_with_an_unknown_setting_is_refused_by_name(store: Sess
     (store.folder / "odd-000003.json").write_bytes(json.dumps(data).encode())
     with pytest.raises(SessionError, match="momentum"):
         store.load("odd-000003")
+
+
+def test_a_version3_file_was_played_without_the_confirm_step(store: SessionStore) -> None:
+    """Schema 4: a move that would end the game asks first in new sessions; the games of an
+    older file were played without that question, and the file says so."""
+    data = make_session(15, rounds=1).model_dump(by_alias=True, mode="json")
+    data["schema_version"] = 3
+    del data["loop"]["confirm_endings"]
+    store.folder.mkdir(parents=True)
+    (store.folder / "v3-000004.json").write_bytes(json.dumps(data).encode())
+    session = store.load("v3-000004")
+    assert session.schema_version == SCHEMA_VERSION == 4
+    assert session.loop.confirm_endings is False
+    raw = json.loads(store.save(session).read_bytes())
+    assert raw["loop"]["confirm_endings"] is False
+
+
+def test_a_version3_file_without_loop_settings_migrates_too() -> None:
+    data = make_session(15).model_dump(by_alias=True, mode="json")
+    data["schema_version"] = 3
+    del data["loop"]
+    assert migrate(data)["loop"] == {"confirm_endings": False}
+
+
+def test_a_new_session_asks_before_an_ending_move(store: SessionStore) -> None:
+    assert store.new_session("Alice").loop.confirm_endings is True

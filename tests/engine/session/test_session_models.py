@@ -30,9 +30,9 @@ def test_nan_in_a_loss_curve_survives_the_round_trip(store: SessionStore) -> Non
 
 def test_file_has_the_documented_keys(store: SessionStore) -> None:
     data = json.loads(store.save(full_session()).read_bytes())
-    assert data["schema_version"] == 3
+    assert data["schema_version"] == 4
     assert set(data["world"]) >= {"map_name", "slip", "monster_start", "max_steps"}
-    assert {"learner", "failure_weight", "recency_weight"} <= set(data["loop"])
+    assert {"learner", "failure_weight", "recency_weight", "confirm_endings"} <= set(data["loop"])
     demo = data["demonstrations"][0]
     assert {"id", "round", "outcome", "return", "steps", "excluded"} <= set(demo)
     assert set(demo["steps"][0]) >= {
