@@ -13,8 +13,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.demonstrations import Demonstration, Step
+from engine.session import Session, session_status
 from engine.world import WorldConfig, WorldMap
-from engine.world.dynamics import sample_step
+from engine.world.dynamics import move_table, outcome_before_monster_moves, sample_step
 
 OUTCOME_WORDS = {
     "goal": "reached the goal",
@@ -26,6 +27,18 @@ OUTCOME_WORDS = {
 
 YOUR_OUTCOME_WORDS = {**OUTCOME_WORDS, "eaten": "were caught by the monster"}
 """How the outcome of the user's own game is said ("you ...")."""
+
+STALL_WAITS = 15
+"""Waits in a row (moves that leave the agent in place) after which the game screen says,
+once a game, that a game left standing teaches the agent to stand still."""
+
+ENDING_QUESTIONS = {
+    "hole": "That is a hole. Press the same key again to step in, any other key to stay.",
+    "eaten": (
+        "The monster is there. Press the same key again to step onto it, any other key to stay."
+    ),
+}
+"""What the game asks before a move that would certainly end it (`EndingGuard`)."""
 
 
 @dataclass(frozen=True)
@@ -92,6 +105,32 @@ class LiveEpisode:
         self.outcome = outcome
         return outcome is not None
 
+    def ending_ahead(self, action: int) -> str | None:
+        """ "hole" or "eaten" when the intended `action`, if the ice holds, certainly ends the
+        game: the cell it leads to is a hole, or the monster's cell now. None otherwise.
+
+        The world's deterministic move (`move_table`), before any slip and without the
+        monster's next move: where the monster will step is random, so only what is certain
+        is asked about. Draws nothing from the episode's randomness.
+        """
+        if self.outcome is not None:
+            return None
+        world_map = self.config.world_map
+        target = int(move_table(world_map)[self.agent, action])
+        outcome = outcome_before_monster_moves(world_map, target, self.monster)
+        return outcome if outcome in ("hole", "eaten") else None
+
+    @property
+    def waits_in_a_row(self) -> int:
+        """The last steps, counted back, that left the agent where it was (a move into the
+        edge of the map, meant or slipped)."""
+        count, agent = 0, self.agent
+        for step in reversed(self.steps):
+            if step.agent != agent:
+                break
+            count += 1
+        return count
+
     @property
     def slipped(self) -> bool:
         """True if the ice turned the last step into another direction."""
@@ -114,6 +153,68 @@ class LiveEpisode:
             created_at=clock(),
             **{"return": float(sum(step.reward for step in self.steps))},
         )
+
+
+def game_heading(session: Session, finished: Demonstration | None = None) -> str:
+    """ "Round 0 · Game 9 · 8 of 15 counted": the game on screen and the round's count.
+
+    The number is the one the games list, the explanation, the farewell and the export use
+    (`Session.game_label`: the session's Nth game, left-out games included); a game being
+    played is numbered as it will be saved, after every other. The count is the round's
+    games the agent will learn from. `finished`: the game whose board is still shown.
+    """
+    status = session_status(session)
+    kind = "" if status.round == 0 else " (corrective)"
+    if finished is not None:
+        state = " · left out" if finished.excluded else " (finished)"
+        game = session.game_label(finished.id).capitalize() + state
+    else:
+        game = f"Game {len(session.demonstrations) + 1}"
+    counted = f"{status.demonstrations_given} of {status.demonstrations_needed} counted"
+    return f"Round {status.round}{kind} · {game} · {counted}"
+
+
+@dataclass
+class EndingGuard:
+    """Asks before a move that would certainly end the game; the same key again makes it.
+
+    Why: one wrong key (Down meant Right) ended many games of a hesitant person, each then
+    to be left out and played again. The question is never a step: it does not reach the
+    demonstration and draws nothing from the world's randomness, so the move, once made,
+    slips (or not) exactly as it would have without the question. Any other key only
+    withdraws the question (it is not a move itself: a key pressed in doubt moves nothing).
+    """
+
+    enabled: bool = True
+    """The session's `loop.confirm_endings`."""
+    pending: int | None = None
+    """The action asked about, until the next key."""
+    ending: str | None = None
+    """What it would end in: "hole" or "eaten"."""
+
+    def press(self, episode: LiveEpisode, action: int) -> bool:
+        """A movement key: True when `episode` should now make the move, False when the key
+        asked the question or withdrew it."""
+        if self.pending is not None:
+            confirmed = action == self.pending
+            self.withdraw()
+            return confirmed
+        ending = episode.ending_ahead(action) if self.enabled else None
+        if ending is None:
+            return True
+        self.pending, self.ending = action, ending
+        return False
+
+    def withdraw(self) -> bool:
+        """Drop the question (another key, a new game); True if one was asked."""
+        asked = self.pending is not None
+        self.pending = self.ending = None
+        return asked
+
+    @property
+    def question(self) -> str:
+        """The question on screen now ("" when none is asked)."""
+        return ENDING_QUESTIONS[self.ending] if self.ending is not None else ""
 
 
 def replay_frames(demonstration: Demonstration, world_map: WorldMap) -> list[GridState]:

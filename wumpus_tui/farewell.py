@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from textual.screen import ModalScreen, Screen
 
 from engine.session import Session, session_status
+from wumpus_tui.episode import game_heading
 from wumpus_tui.screens import PlaysAGame
 
 
@@ -31,4 +32,7 @@ def farewell_text(session: Session | None, screen: Screen | None) -> str | None:
         how = "Run wumpus-tui to read its results again; a new session starts with n."
     else:
         how = "Run wumpus-tui to go on where you stopped."
-    return f'Saved "{session.name}": {status.describe()}.{unfinished}\n{how}'
+    where = status.describe()
+    if status.phase in ("demonstrating", "correcting"):  # the game screen's own heading
+        where = game_heading(session)
+    return f'Saved "{session.name}": {where}.{unfinished}\n{how}'

@@ -33,14 +33,16 @@ def on_disk(folder: Path):
     return SessionStore(folder).load(entry.id)
 
 
-async def resumes_at_demonstration(folder: Path, number: int) -> None:
-    """A fresh app opens the newest session at 'Demonstration `number` of 15'."""
+async def resumes_at_demonstration(folder: Path, number: int, counted: int | None = None) -> None:
+    """A fresh app opens the newest session at game `number`, with `counted` games of the
+    round counted (default: every game before it)."""
     app = build_app(folder)
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter")
         assert isinstance(app.screen, DemonstrationScreen)
         heading = str(app.screen.query_one("#demo-heading").render())
-        assert f"Demonstration {number} of 15" in heading, heading
+        counted = number - 1 if counted is None else counted
+        assert f"Game {number} · {counted} of 15 counted" in heading, heading
         await pilot.press("q")
 
 
@@ -102,7 +104,7 @@ async def test_a_burst_of_keys_and_a_paste(folder: Path, cases: Cases) -> None:
     if given < 15:
         # x (now "leave out", issue 11) may have left a finished game out: it does not count.
         counted = session_status(session).demonstrations_given
-        await resumes_at_demonstration(folder, counted + 1)
+        await resumes_at_demonstration(folder, given + 1, counted)
 
 
 def send_sighup() -> None:

@@ -83,6 +83,8 @@ async def play_one(pilot: object, app: WumpusApp) -> None:
     for _ in range(20):
         for key in PATH_KEYS:
             await pilot.press(key)
+            if getattr(getattr(screen, "guard", None), "pending", None) is not None:
+                await pilot.press(key)  # "the monster is there": the same key again steps on
             if app.session is None or len(app.session.demonstrations) != before:
                 return
     raise AssertionError("no demonstration finished after 20 tries")

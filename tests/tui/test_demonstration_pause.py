@@ -25,6 +25,6 @@ async def test_moves_after_a_game_wait_for_space(sessions_dir: Path) -> None:
         assert screen.game_over
         await pilot.press("space")
         assert not screen.game_over and not screen.episode.steps
-        assert "Demonstration 2 of 15" in str(screen.query_one("#demo-heading").render())
+        assert "Game 2 · 1 of 15 counted" in str(screen.query_one("#demo-heading").render())
         await pilot.press("j")
         assert len(screen.episode.steps) == 1

@@ -38,7 +38,7 @@ async def test_x_leaves_the_finished_game_out_and_x_again_takes_it_back(sessions
         assert [d.excluded for d in saved.demonstrations] == [True]  # saved at once
         assert session_status(saved).demonstrations_given == 0  # does not count
         heading = str(app.screen.query_one("#demo-heading").render())
-        assert "left out (0 of 15 count)" in heading
+        assert "Game 1 · left out · 0 of 15 counted" in heading
         assert "Left out" in str(app.screen.query_one("#demo-last").render())
         assert _footer_keys(app)["Take back"] == "x"
         await pilot.press("x")
@@ -59,7 +59,7 @@ async def test_leaving_out_the_rounds_last_game_asks_for_another(sessions_dir: P
         assert "Press Space for the next game" in str(app.screen.query_one("#demo-last").render())
         await pilot.press("space")
         assert isinstance(app.screen, DemonstrationScreen) and not app.screen.game_over
-        assert "Demonstration 15 of 15" in str(app.screen.query_one("#demo-heading").render())
+        assert "Game 16 · 14 of 15 counted" in str(app.screen.query_one("#demo-heading").render())
 
 
 async def test_a_round_without_a_won_game_asks_for_one_in_plain_words(sessions_dir: Path) -> None:

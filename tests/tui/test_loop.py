@@ -75,8 +75,8 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         await pilot.press("f1", "ctrl+q")  # quit from the help above the game
     assert app.return_code == 0
     assert app.farewell == (
-        'Saved "Renamed before q": Demonstration 4 of 15. The game you had started was not '
-        "kept.\nRun wumpus-tui to go on where you stopped."
+        'Saved "Renamed before q": Round 0 · Game 4 · 3 of 15 counted. The game you had '
+        "started was not kept.\nRun wumpus-tui to go on where you stopped."
     )
     assert len(only_session(sessions_dir).demonstrations) == 3
     assert only_session(sessions_dir).name == "Renamed before q"
@@ -85,7 +85,7 @@ async def test_quit_and_resume_lands_at_the_same_place(sessions_dir: Path) -> No
         await pilot.press("enter")  # the newest session is highlighted
         assert isinstance(again.screen, DemonstrationScreen)
         heading = str(again.screen.query_one("#demo-heading").render())
-        assert "Demonstration 4 of 15" in heading
+        assert "Round 0 · Game 4 · 3 of 15 counted" in heading
         again.replace_session(again.session.changed(name="Renamed before ctrl+q"))
         await pilot.press("ctrl+q")  # ctrl+q saves and quits too
     assert again.return_code == 0

@@ -5,6 +5,11 @@ when the round has all its demonstrations the App moves on to training. After ea
 finished board stays on screen until Space or Enter: move keys typed ahead (key repeat, a
 laggy SSH link) must not become the first moves of the next game, which the learner would
 read as intended.
+
+A move that would certainly end the game (into a hole, onto the monster's cell) asks first
+when the session says so (`loop.confirm_endings`, `episode.EndingGuard`); the question is
+never a step. After `STALL_WAITS` waits in a row the screen says, once a game, what a game
+left standing teaches the agent.
 """
 
 from __future__ import annotations
@@ -12,23 +17,55 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING, ClassVar
 
+from textual import events
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Footer, Static
 
 from engine.session import session_status
-from wumpus_tui.episode import YOUR_OUTCOME_WORDS, LiveEpisode, episode_seed
+from wumpus_tui.episode import (
+    STALL_WAITS,
+    YOUR_OUTCOME_WORDS,
+    EndingGuard,
+    LiveEpisode,
+    episode_seed,
+    game_heading,
+)
 from wumpus_tui.reminders import reminder_text
 from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.session_edits import GameExclusionChanged, GameFinished
-from wumpus_tui.widgets.world_grid import WorldGrid
+from wumpus_tui.widgets.legend import Legend
+from wumpus_tui.widgets.world_grid import MOVE_KEYS, WorldGrid
 
 if TYPE_CHECKING:
     from engine.demonstrations import Demonstration
 
-LEGEND = "A you  M monster  H hole  G goal  S start\n+ monster's path  · ice  X caught"
-"""The grid's letters (two lines of at most 44 columns: the panel's width at 80x24)."""
+LEGEND = (
+    "A you",
+    "M monster",
+    "H hole",
+    "G goal",
+    "S start",
+    "+ monster's path",
+    "· ice",
+    "X caught",
+)
+"""The grid's letters, one item each (the legend breaks lines between items only)."""
+
+MONSTER = "The monster (M) moves one square a turn along its path (+) and turns back at random."
+"""How the monster moves (DESIGN §3: a random neighbour on its track each step)."""
+
+STALL_NOTICE = (
+    f"You have waited {STALL_WAITS} turns in a row. A game left standing teaches the agent to "
+    "stand still: walk on to G, press r to start this game again, or leave it out with x "
+    "once it has ended."
+)
+"""Said once a game, after `STALL_WAITS` waits in a row (issue: a game of 100 waits got no
+word until the explanation, after training)."""
+
+MOVE_KEY_NAMES = frozenset(key for keys in MOVE_KEYS.values() for key in keys.split(","))
+"""Every key that moves (it answers the ending question; any other key withdraws it)."""
 
 SCORING = "Score: +50 the goal, −1 a step, −10 caught, −5 a hole."
 """The game's scoring, in the words help uses too (DESIGN §3)."""
@@ -72,6 +109,10 @@ class DemonstrationScreen(WumpusScreen[None]):
         as moves typed ahead of a finished board are."""
         self.last_demo_id: str | None = None
         """The game that just ended (the one `x` leaves out), while its board is shown."""
+        self.guard = EndingGuard(enabled=self.session.loop.confirm_endings)
+        """Asks before a move that would certainly end the game (the session's setting)."""
+        self.stall_told = False
+        """This game's stall notice was shown (it is said once a game)."""
         self.episode = self._new_episode()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
@@ -110,6 +151,8 @@ class DemonstrationScreen(WumpusScreen[None]):
         app = self.wumpus
         session = self.session
         seed = episode_seed(app.seed, session.loop.seed, len(session.demonstrations), self.attempt)
+        self.guard.withdraw()
+        self.stall_told = False
         return LiveEpisode.start(session.world.to_config(), seed)
 
     def compose(self) -> ComposeResult:
@@ -120,8 +163,10 @@ class DemonstrationScreen(WumpusScreen[None]):
                 yield WorldGrid(self.episode.state, id="grid")
             with Vertical(id="demo-panel"):
                 yield Static(id="demo-steps")
+                yield Static(id="demo-ask", classes="demo-alert", markup=False)
+                yield Static(id="demo-stall", classes="demo-alert", markup=False)
                 yield Static(id="demo-last")
-                yield Static(LEGEND, id="legend")
+                yield Legend(LEGEND, id="legend")
                 yield Static(self._goal_text(), id="demo-goal")
                 yield Static(NEEDS_A_WIN, id="demo-needs-win", markup=False)
                 reminder = self._reminder()
@@ -142,7 +187,7 @@ class DemonstrationScreen(WumpusScreen[None]):
         slip = self.session.world.slip
         text = (
             "Guide A to G without falling into a hole or meeting the monster. "
-            "To wait a turn, walk into the edge of the map.\n"
+            f"{MONSTER} To wait a turn, walk into the edge of the map.\n"
             f"{SCORING} {limit_text(self.session.world.max_steps)}"
         )
         if slip > 0:
@@ -153,6 +198,7 @@ class DemonstrationScreen(WumpusScreen[None]):
         """Show the counts; the grid has the focus (it owns the movement keys)."""
         self.query_one(WorldGrid).focus()
         self.last_outcome = self._resumed_outcome()
+        self._show_alerts()
         self._show_counts()
 
     def _resumed_outcome(self) -> str:
@@ -189,19 +235,16 @@ class DemonstrationScreen(WumpusScreen[None]):
         )
         if steps_only:
             return
-        status = session_status(self.session)
-        given, needed = status.demonstrations_given, status.demonstrations_needed
-        kind = "Demonstration" if status.round == 0 else "Corrective demonstration"
-        # While a finished board is on screen the heading still names that game.
-        number, done = (given, " (finished)") if self.game_over else (given + 1, "")
-        heading = f"Round {status.round} · {kind} {min(number, needed)} of {needed}{done}"
-        demo = self._last_demo()
-        if demo is not None and demo.excluded:
-            heading = f"Round {status.round} · {kind} left out ({given} of {needed} count)"
+        heading = game_heading(self.session, self._last_demo())
         self.query_one("#demo-heading", Static).update(heading)
         self.query_one("#demo-last", Static).update(f"Last game: {self.last_outcome}")
-        self.query_one("#demo-needs-win").display = status.needs_a_win
+        self.query_one("#demo-needs-win").display = session_status(self.session).needs_a_win
         self.set_class(bool(self.session.demonstrations), "-played")
+
+    def on_key(self, event: events.Key) -> None:
+        """A key that does not move withdraws the ending question (and does what it does)."""
+        if event.key not in MOVE_KEY_NAMES and self.guard.withdraw():
+            self._show_alerts()
 
     def on_world_grid_moved(self, message: WorldGrid.Moved) -> None:
         """One step; when the episode ends, save it and start the next (or train)."""
@@ -213,14 +256,22 @@ class DemonstrationScreen(WumpusScreen[None]):
                 f"Last game: {self.last_outcome}\n[b]{self._next()}[/b]"
             )
             return
+        move = self.guard.press(self.episode, message.action)
+        if not move:  # asked, or withdrawn: not a step, nothing drawn from the world
+            self._show_alerts()
+            return
         ended = self.episode.move(message.action)
         grid = self.query_one(WorldGrid)
+        if not ended and self.episode.waits_in_a_row >= STALL_WAITS and not self.stall_told:
+            self.stall_told = True
+        self._show_alerts()
         if not ended:
             grid.state = self.episode.state
             self._show_counts(steps_only=True)
             return
         # The App numbers, adds and saves the game; until it answers, Space, x and g do nothing.
         self.game_over = self.saving = True
+        self.last_demo_id = None  # the game before: it is no longer the one on screen
         grid.state = self.episode.state
         self.query_one("#demo-last", Static).update("Last game: saving…")
         self.refresh_bindings()
@@ -239,6 +290,15 @@ class DemonstrationScreen(WumpusScreen[None]):
         self._show_counts()
         self._show_last()
         self.refresh_bindings()
+
+    def _show_alerts(self) -> None:
+        """The ending question while it is asked; the stall notice until the game ends."""
+        ask = self.query_one("#demo-ask", Static)
+        ask.update(self.guard.question)
+        ask.display = bool(self.guard.question)
+        stall = self.query_one("#demo-stall", Static)
+        stall.update(STALL_NOTICE)
+        stall.display = self.stall_told and not self.game_over and self.episode.outcome is None
 
     def _show_last(self) -> None:
         """The finished game's line, whether it is left out, and what Space does."""
@@ -269,6 +329,7 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.attempt = 0
         self.episode = self._new_episode()
         self.query_one(WorldGrid).state = self.episode.state
+        self._show_alerts()
         self._show_counts()
         self.refresh_bindings()
 
@@ -342,4 +403,5 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.attempt += 1
         self.episode = self._new_episode()
         self.query_one(WorldGrid).state = self.episode.state
+        self._show_alerts()
         self._show_counts()

@@ -19,12 +19,22 @@ from textual.widgets import Footer, Static
 from engine.simulation import play_episode
 from wumpus_tui.episode import OUTCOME_WORDS, GridState, replay_frames
 from wumpus_tui.screens.base import WumpusScreen
+from wumpus_tui.widgets.legend import Legend
 from wumpus_tui.widgets.world_grid import WorldGrid
 
 SPEEDS = (1.0, 2.0, 4.0, 8.0, 16.0)
 """Steps per second the speed keys cycle through."""
-LEGEND = "A agent  M monster  H hole  G goal  S start\n+ monster's path  · ice  X caught"
-"""The grid's letters (two lines of at most 44 columns: the panel's width at 80x24)."""
+LEGEND = (
+    "A agent",
+    "M monster",
+    "H hole",
+    "G goal",
+    "S start",
+    "+ monster's path",
+    "· ice",
+    "X caught",
+)
+"""The grid's letters, one item each (the legend breaks lines between items only)."""
 
 
 class ReplayScreen(WumpusScreen[None]):
@@ -76,7 +86,7 @@ class ReplayScreen(WumpusScreen[None]):
                 yield Static(id="replay-step")
                 yield Static(id="replay-speed")
                 yield Static(id="replay-tally")
-                yield Static(LEGEND, id="legend")
+                yield Legend(LEGEND, id="legend")
         yield Footer(compact=True)
 
     def on_mount(self) -> None:
