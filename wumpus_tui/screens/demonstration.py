@@ -57,9 +57,8 @@ MONSTER = "The monster (M) moves one square a turn along its path (+) and turns 
 """How the monster moves (DESIGN §3: a random neighbour on its track each step)."""
 
 STALL_NOTICE = (
-    f"You have waited {STALL_WAITS} turns in a row. A game left standing teaches the agent to "
-    "stand still: walk on to G, press r to start this game again, or leave it out with x "
-    "once it has ended."
+    f"{STALL_WAITS} waits in a row: a game left standing teaches the agent to stand still. "
+    "Walk on to G, press r to start again, or leave the game out with x when it ends."
 )
 """Said once a game, after `STALL_WAITS` waits in a row (issue: a game of 100 waits got no
 word until the explanation, after training)."""
@@ -87,7 +86,7 @@ class DemonstrationScreen(WumpusScreen[None]):
 
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("space,enter", "next_game", "Next game"),
-        Binding("space,enter", "train", "Teach the agent"),
+        Binding("space,enter", "train", "Teach agent"),  # short: the footer fits 60 columns
         Binding("r", "restart", "Restart game"),
         Binding("x", "exclude", "Leave out"),
         Binding("x", "include", "Take back"),
@@ -116,7 +115,7 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.episode = self._new_episode()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        """Offer "Next game" while a finished game is on screen ("Teach the agent" after the
+        """Offer "Next game" while a finished game is on screen ("Teach agent" after the
         round's last), "Restart" only during a game."""
         if action == "next_game":
             return self.game_over and not self.round_complete and not self.saving
@@ -242,20 +241,21 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.set_class(bool(self.session.demonstrations), "-played")
 
     def on_key(self, event: events.Key) -> None:
-        """A key that does not move withdraws the ending question (and does what it does)."""
-        if event.key not in MOVE_KEY_NAMES and self.guard.withdraw():
+        """A key that does not move withdraws the ending question (and does what it does);
+        a move typed on a finished board says, in bold, what Space does."""
+        moves = event.key in MOVE_KEY_NAMES
+        if not moves and self.guard.withdraw():
             self._show_alerts()
+        if moves and self.game_over and not self.saving:
+            self.query_one("#demo-last", Static).update(
+                f"Last game: {self.last_outcome}\n[b]{self._next()}[/b]"
+            )
 
     def on_world_grid_moved(self, message: WorldGrid.Moved) -> None:
         """One step; when the episode ends, save it and start the next (or train)."""
         message.stop()
         if self.game_over:
-            if self.saving:
-                return
-            self.query_one("#demo-last", Static).update(
-                f"Last game: {self.last_outcome}\n[b]{self._next()}[/b]"
-            )
-            return
+            return  # the grid offers no moves on a finished board (`on_key` says what Space does)
         move = self.guard.press(self.episode, message.action)
         if not move:  # asked, or withdrawn: not a step, nothing drawn from the world
             self._show_alerts()

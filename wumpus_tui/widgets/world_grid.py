@@ -72,7 +72,8 @@ class WorldGrid(Widget, can_focus=True):
     WorldGrid .world-grid--both { background: #8b0000; color: #ffff00; text-style: bold; }
     """
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding(MOVE_KEYS[0], "move(0)", "Move", key_display="←↓↑→/wasd/hjkl", tooltip="Move left"),
+        # The footer shows the arrows only (room at 80 columns); help lists WASD and hjkl.
+        Binding(MOVE_KEYS[0], "move(0)", "Move", key_display="←↓↑→", tooltip="Move left"),
         Binding(MOVE_KEYS[1], "move(1)", "Down", show=False, tooltip="Move down"),
         Binding(MOVE_KEYS[2], "move(2)", "Right", show=False, tooltip="Move right"),
         Binding(MOVE_KEYS[3], "move(3)", "Up", show=False, tooltip="Move up"),
@@ -151,7 +152,8 @@ class WorldGrid(Widget, can_focus=True):
             self.post_message(self.Moved(action))
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        """Movement keys only where the grid is played (not in the replay)."""
+        """Movement keys only where the grid is played (not in the replay), and not on a
+        finished board: the footer then has room for what comes next."""
         if action == "move":
-            return self.interactive
+            return self.interactive and (self.state is None or self.state.outcome is None)
         return True
