@@ -19,13 +19,14 @@ if TYPE_CHECKING:
 
 class WumpusWorldEnv(gym.Env):
     """
-    Wumpus World: cross a frozen lake to the goal without falling into a hole or meeting
-    the monster that walks on its track.
+    Wumpus World: walk a grid from the start to the goal without falling into a hole or
+    meeting the monster that walks its track.
 
     ## Description
-    The 4x4 map is FrozenLake's (`S` start, `F` frozen, `H` hole, `G` goal). A monster
-    lives on a track of five cells ((0,2) (1,2) (2,2) (2,1) (2,0)); every step it moves to a
-    uniformly random neighbouring track cell. The ice is slippery with probability `slip`.
+    The 4x4 map has FrozenLake's layout (`S` start, `F` a free cell, `H` hole, `G` goal). A
+    monster lives on a track of five cells ((0,2) (1,2) (2,2) (2,1) (2,0)); every step it
+    moves to a uniformly random neighbouring track cell, so it turns back at random. With
+    probability `slip` a move goes a uniformly random way (the game calls it slippery ice).
 
     ## Action Space
     `Discrete(4)`: 0 left, 1 down, 2 right, 3 up (FrozenLake's order).

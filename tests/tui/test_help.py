@@ -61,6 +61,9 @@ async def test_help_gives_the_rules_the_scoring_and_how_to_read_the_results(
         rules = str(app.screen.query_one("#help-rules").render())
         for words in ("+50 the goal", "−1 a step", "−10 caught", "−5 a hole", "after 100 steps"):
             assert words in rules
+        # The monster turns back at random (DESIGN §3), and an ending move asks first.
+        assert "one square a turn along its path (+) and turns back at random" in rules
+        assert "asks first: the same key again makes it" in rules
         reading = str(app.screen.query_one("#help-reading").render())
         assert "✓" in reading and "✗" in reading and "Timed out" in reading
 
@@ -73,6 +76,7 @@ async def test_the_first_game_screen_gives_the_scoring_and_the_steps_left(
         await pilot.press("n", "enter")
         goal = str(app.screen.query_one("#demo-goal").render())
         assert "+50 the goal, −1 a step, −10 caught, −5 a hole" in goal
+        assert "moves one square a turn along its path (+) and turns back at random" in goal
         assert "A game ends after 100 steps" in goal
         assert "0 · 100 left" in str(app.screen.query_one("#demo-steps").render())
         await pilot.press("right")

@@ -83,3 +83,26 @@ async def test_a_resumed_game_names_the_last_game(sessions_dir: Path) -> None:
         assert "—" not in last
         demo = session.demonstrations[-1]
         assert last.startswith("Last game: game 7, you ") and f"after {demo.length} step" in last
+
+
+async def test_only_the_focused_list_of_the_home_screen_carries_the_marker(
+    sessions_dir: Path, tmp_path: Path
+) -> None:
+    """Two lists, one marker: it shows where Enter goes (a marker in both left it unclear)."""
+    saved_session(sessions_dir, "Alice", demonstrations=3)
+    examples = tmp_path / "examples"
+    examples.mkdir()
+    saved_session(examples, "Example", rounds=1)
+    app = build_app(sessions_dir, examples_dir=examples)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.pause()
+        sessions, shown = app.screen.query_one("#sessions"), app.screen.query_one("#examples")
+
+        def marked() -> list[str]:
+            return [p for listing in (sessions, shown) for p in _prompts(listing) if p[:2] == "› "]
+
+        assert app.screen.focused is sessions and marked() == _prompts(sessions)[:1]
+        await pilot.press("e")  # to the examples: the marker goes with the focus
+        assert app.screen.focused is shown and marked() == _prompts(shown)[:1]
+        await pilot.press("shift+tab")
+        assert app.screen.focused is sessions and marked() == _prompts(sessions)[:1]

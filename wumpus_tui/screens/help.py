@@ -97,15 +97,19 @@ def keys_of(screen: Screen) -> list[tuple[str, str]]:
     return [(" / ".join(groups[g][0]), groups[g][1]) for g in order]
 
 
-def rules_text(max_steps: int) -> str:
+def rules_text(max_steps: int, confirm_endings: bool = False) -> str:
     """The game's rules and scoring (DESIGN §3), in the words of the game screen, with the
-    session's own step limit."""
-    from wumpus_tui.screens.demonstration import SCORING, limit_text
+    session's own step limit and whether an ending move asks first."""
+    from wumpus_tui.screens.demonstration import MONSTER, SCORING, limit_text
 
+    ask = (
+        "A move into a hole or onto the monster asks first: the same key again makes it. "
+        if confirm_endings
+        else ""
+    )
     return (
-        "Guide A (you, or the agent) from S to G across the ice. A hole (H) or the monster "
-        "(M) ends the game; the monster walks its path (+) one square a turn. To wait a turn, "
-        f"walk into the edge of the map. {SCORING} "
+        "Guide A (you, or the agent) from S to G. A hole (H) or the monster (M) ends the "
+        f"game. {MONSTER} To wait a turn, walk into the edge of the map. {ask}{SCORING} "
         f"{limit_text(max_steps).removesuffix('.')} (out of moves)."
     )
 
@@ -160,7 +164,8 @@ class HelpScreen(ModalScreen[None]):
                 yield Static("The game", classes="help-section")
                 session = wumpus_app(self).session
                 steps = session.world.max_steps if session is not None else 100
-                yield Static(rules_text(steps), id="help-rules", markup=False)
+                asks = session is not None and session.loop.confirm_endings
+                yield Static(rules_text(steps, asks), id="help-rules", markup=False)
                 yield Static("Reading the results", classes="help-section")
                 yield Static(READING, id="help-reading", markup=False)
         yield Footer(compact=True)

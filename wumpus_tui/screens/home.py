@@ -20,8 +20,9 @@ if TYPE_CHECKING:
     from engine.session import SessionEntry
 
 INTRO = (
-    "Teach an agent to cross the frozen lake by showing it how. You play 15 games; the "
-    "agent learns from them and tells you, in plain words, how to teach it better."
+    "Teach an agent to reach the goal on a grid with holes and a monster, by showing it how. "
+    "You play 15 games; the agent learns from them and tells you, in plain words, how to "
+    "teach it better."
 )
 
 

@@ -2,7 +2,8 @@
 
 Why: with NO_COLOR, a monochrome terminal or a plain-text view, a highlight drawn only as a
 colour (or bold) marks nothing; an older user then cannot tell which session Enter would open
-(issue 13).
+(issue 13). Only the list that has the focus shows its marker: with two lists on a screen
+(home: sessions and examples) two markers left Enter's target unclear.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from rich.text import Text
+from textual import events
 from textual.content import Content
 from textual.visual import VisualType
 from textual.widgets import OptionList
@@ -33,17 +35,29 @@ def with_gutter(prompt: VisualType, marked: bool) -> VisualType:
 
 
 class MarkedOptionList(OptionList):
-    """An `OptionList` that draws `› ` before the highlighted option (public API only)."""
+    """An `OptionList` that draws `› ` before the highlighted option while it has the focus
+    (public API only)."""
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         # Set first: OptionList's constructor adds its options through `add_options`.
         self._plain: list[VisualType] = []
         self._marked: int | None = None
+        self._focused = False
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
 
     def on_mount(self) -> None:
         """Follow the highlight."""
         self.watch(self, "highlighted", self._mark, init=False)
+
+    def on_focus(self, event: events.Focus) -> None:
+        """The focus came here: the marker shows on the highlighted option."""
+        self._focused = True
+        self._mark(self.highlighted)
+
+    def on_blur(self, event: events.Blur) -> None:
+        """The focus left: no marker here (the focused list has it)."""
+        self._focused = False
+        self._mark(self.highlighted)
 
     def clear_options(self) -> MarkedOptionList:
         """As `OptionList.clear_options`; forgets the prompts too."""
@@ -72,7 +86,9 @@ class MarkedOptionList(OptionList):
         self.replace_option_prompt_at_index(index, with_gutter(prompt, index == self._marked))
 
     def _mark(self, highlighted: int | None) -> None:
-        """Move the `›` to the highlighted option."""
+        """Move the `›` to the highlighted option (none while the list lacks the focus)."""
+        if not self._focused:
+            highlighted = None
         for index, marked in ((self._marked, False), (highlighted, True)):
             if index is not None and index < len(self._plain) and index < self.option_count:
                 self.replace_option_prompt_at_index(index, with_gutter(self._plain[index], marked))
