@@ -16,14 +16,16 @@ from wumpus_tui.screens.results import ResultsScreen
 from wumpus_tui.screens.training import TrainingScreen
 
 
-async def test_enter_on_the_last_question_says_saved_thank_you_until_read(
+async def test_save_answers_says_saved_thank_you_until_read(
     sessions_dir: Path,
 ) -> None:
     saved_session(sessions_dir, rounds=1)
     app = build_app(sessions_dir)
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("enter", "f", "6", *"yes")
-        await pilot.press(*["enter"] * 6)  # through every question; the last Enter saves
+        await pilot.press(*["enter"] * 6)  # through every question, to "Save answers"
+        assert app.session.interview is None  # the last question's Enter saves nothing
+        await pilot.press("enter")  # Enter on "Save answers" saves
         assert isinstance(app.screen, NoticeScreen)
         assert app.screen.title_text == "Saved, thank you"
         assert "answers are saved" in app.screen.message
@@ -68,7 +70,7 @@ async def test_quitting_a_finished_session_does_not_ask_to_go_on(sessions_dir: P
     saved_session(sessions_dir, rounds=1)
     app = build_app(sessions_dir)
     async with app.run_test(size=(80, 24)) as pilot:
-        await pilot.press("enter", "f", "6", *["enter"] * 6, "enter")
+        await pilot.press("enter", "f", "6", *["enter"] * 7, "enter")  # 7th: Save answers
         assert isinstance(app.screen, ResultsScreen)
         await pilot.press("q")
     assert app.farewell is not None

@@ -6,7 +6,7 @@ from __future__ import annotations
 import threading
 from pathlib import Path
 
-from textual.widgets import Input
+from textual.widgets import Input, TextArea
 
 from tests.tui.conftest import build_app, saved_session, wait_until
 from tests.tui.fakes import fake_round_runner
@@ -19,6 +19,8 @@ async def no_blink(pilot) -> None:
     """Stop every input cursor from blinking (a blink would make snapshots flaky)."""
     for field in pilot.app.screen.query(Input):
         field.cursor_blink = False
+    for area in pilot.app.screen.query(TextArea):
+        area.cursor_blink = False
     await pilot.pause()
 
 
