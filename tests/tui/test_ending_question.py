@@ -124,3 +124,14 @@ async def test_on_slippery_ice_the_confirmed_move_still_slips(sessions_dir: Path
     [demo] = app.session.demonstrations
     slipped = [s for s in demo.steps if s.executed_action != s.intended_action]
     assert demo.length == len(demo.steps) and slipped  # slips happened, none were questions
+
+
+async def test_at_60x20_the_question_takes_the_rules_room(sessions_dir: Path) -> None:
+    app = build_app(sessions_dir)
+    async with app.run_test(size=(60, 20)) as pilot:
+        await pilot.press("n", "enter", "down", "right")
+        ask, goal = app.screen.query_one("#demo-ask"), app.screen.query_one("#demo-goal")
+        assert ask.display and not goal.display
+        assert ask.region.bottom <= app.screen.query_one("Footer").region.y
+        await pilot.press("left")  # withdrawn: the rules are back
+        assert not ask.display and goal.display

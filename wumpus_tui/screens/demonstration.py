@@ -299,6 +299,7 @@ class DemonstrationScreen(WumpusScreen[None]):
         stall = self.query_one("#demo-stall", Static)
         stall.update(STALL_NOTICE)
         stall.display = self.stall_told and not self.game_over and self.episode.outcome is None
+        self.set_class(ask.display or stall.display, "-alert")  # at 60x20 it takes the rules' room
 
     def _show_last(self) -> None:
         """The finished game's line, whether it is left out, and what Space does."""
