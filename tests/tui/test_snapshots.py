@@ -8,7 +8,7 @@ from pathlib import Path
 
 from textual.widgets import Input, TextArea
 
-from tests.tui.conftest import build_app, saved_session, wait_until
+from tests.tui.conftest import build_app, play_one, saved_session, wait_until
 from tests.tui.fakes import fake_round_runner
 from wumpus_tui.messages import RoundFailed
 
@@ -80,6 +80,28 @@ def test_demonstration_slippery_large(snap_compare, sessions_dir: Path) -> None:
 def test_demonstration_high_contrast(snap_compare, sessions_dir: Path) -> None:
     # f2: the high-contrast theme
     assert snap_compare(build_app(sessions_dir), press=["n", "enter", "f2", "right"])
+
+
+def test_demonstration_ending_question(snap_compare, sessions_dir: Path) -> None:
+    # down, right: a step into the hole at (1,1) asks first (the same key would step in)
+    assert snap_compare(build_app(sessions_dir), press=["n", "enter", "down", "right"])
+
+
+def test_demonstration_stall_notice(snap_compare, sessions_dir: Path) -> None:
+    # 15 times up, into the top edge: 15 waits in a row bring the stall notice
+    assert snap_compare(build_app(sessions_dir), press=["n", "enter", *["up"] * 15])
+
+
+def test_demonstration_round_complete_small(snap_compare, sessions_dir: Path) -> None:
+    # 60x20 after the round's last game: every footer key drawn whole
+    saved_session(sessions_dir, "Alice", demonstrations=14)
+
+    async def last_game(pilot) -> None:
+        await pilot.press("enter")
+        await play_one(pilot, pilot.app)
+        await pilot.pause()
+
+    assert snap_compare(build_app(sessions_dir), run_before=last_game, terminal_size=(60, 20))
 
 
 def test_help(snap_compare, sessions_dir: Path) -> None:
