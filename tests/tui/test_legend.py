@@ -9,7 +9,7 @@ import pytest
 from textual.geometry import Region
 
 from tests.tui.conftest import build_app
-from wumpus_tui.screens.demonstration import LEGEND
+from wumpus_tui.game_words import LEGEND
 from wumpus_tui.widgets.legend import legend_lines
 
 

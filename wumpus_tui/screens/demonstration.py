@@ -32,6 +32,14 @@ from wumpus_tui.episode import (
     episode_seed,
     game_heading,
 )
+from wumpus_tui.game_words import (
+    LEGEND,
+    MONSTER,
+    NEEDS_A_WIN,
+    SCORING,
+    STALL_NOTICE,
+    limit_text,
+)
 from wumpus_tui.reminders import reminder_text
 from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.session_edits import GameExclusionChanged, GameFinished
@@ -41,48 +49,13 @@ from wumpus_tui.widgets.world_grid import MOVE_KEYS, WorldGrid
 if TYPE_CHECKING:
     from engine.demonstrations import Demonstration
 
-LEGEND = (
-    "A you",
-    "M monster",
-    "H hole",
-    "G goal",
-    "S start",
-    "+ monster's path",
-    "· ice",
-    "X caught",
-)
-"""The grid's letters, one item each (the legend breaks lines between items only)."""
-
-MONSTER = "The monster (M) moves one square a turn along its path (+) and turns back at random."
-"""How the monster moves (DESIGN §3: a random neighbour on its track each step)."""
-
-STALL_NOTICE = (
-    f"{STALL_WAITS} waits in a row: a game left standing teaches the agent to stand still. "
-    "Walk on to G, press r to start again, or leave the game out with x when it ends."
-)
-"""Said once a game, after `STALL_WAITS` waits in a row (issue: a game of 100 waits got no
-word until the explanation, after training)."""
-
 MOVE_KEY_NAMES = frozenset(key for keys in MOVE_KEYS.values() for key in keys.split(","))
 """Every key that moves (it answers the ending question; any other key withdraws it)."""
 
-SCORING = "Score: +50 the goal, −1 a step, −10 caught, −5 a hole."
-"""The game's scoring, in the words help uses too (DESIGN §3)."""
-
-NEEDS_A_WIN = (
-    "None of this round's games reached the goal yet. Play one more that does: the agent "
-    "needs at least one good game to learn from."
-)
-"""Said when a round has its games but none it may learn from reached the goal (DESIGN §9)."""
-
-
-def limit_text(max_steps: int) -> str:
-    """The step limit in words ("A game ends after 100 steps.")."""
-    return f"A game ends after {max_steps} steps."
-
 
 class DemonstrationScreen(WumpusScreen[None]):
-    """Demonstration k of n: arrows, WASD or hjkl move; r starts the episode again."""
+    """One game after another ("Round 0 · Game 9 · 8 of 15 counted"): arrows, WASD or hjkl
+    move; r starts the game again."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("space,enter", "next_game", "Next game"),

@@ -100,7 +100,7 @@ def keys_of(screen: Screen) -> list[tuple[str, str]]:
 def rules_text(max_steps: int, confirm_endings: bool = False) -> str:
     """The game's rules and scoring (DESIGN §3), in the words of the game screen, with the
     session's own step limit and whether an ending move asks first."""
-    from wumpus_tui.screens.demonstration import MONSTER, SCORING, limit_text
+    from wumpus_tui.game_words import MONSTER, SCORING, limit_text
 
     ask = (
         "A move into a hole or onto the monster asks first: the same key again makes it. "
