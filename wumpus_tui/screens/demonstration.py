@@ -85,6 +85,8 @@ class DemonstrationScreen(WumpusScreen[None]):
         """Asks before a move that would certainly end the game (the session's setting)."""
         self.stall_told = False
         """This game's stall notice was shown (it is said once a game)."""
+        self._alerts_shown: tuple[str, bool] | None = None
+        """What the question and the notice last said (None: not drawn yet)."""
         self.episode = self._new_episode()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
@@ -265,14 +267,22 @@ class DemonstrationScreen(WumpusScreen[None]):
         self.refresh_bindings()
 
     def _show_alerts(self) -> None:
-        """The ending question while it is asked; the stall notice until the game ends."""
+        """The ending question while it is asked; the stall notice until the game ends.
+
+        Called on every step: the widgets change only when what they say does (a key must
+        be fast)."""
+        question = self.guard.question
+        stalled = self.stall_told and not self.game_over and self.episode.outcome is None
+        if (question, stalled) == self._alerts_shown:
+            return
+        self._alerts_shown = (question, stalled)
         ask = self.query_one("#demo-ask", Static)
-        ask.update(self.guard.question)
-        ask.display = bool(self.guard.question)
+        ask.update(question)
+        ask.display = bool(question)
         stall = self.query_one("#demo-stall", Static)
         stall.update(STALL_NOTICE)
-        stall.display = self.stall_told and not self.game_over and self.episode.outcome is None
-        self.set_class(ask.display or stall.display, "-alert")  # at 60x20 it takes the rules' room
+        stall.display = stalled
+        self.set_class(bool(question) or stalled, "-alert")  # at 60x20 it takes the rules' room
 
     def _show_last(self) -> None:
         """The finished game's line, whether it is left out, and what Space does."""
