@@ -2,7 +2,8 @@
 
 `rounds` has one row per session and round (settings, condition, learner, outcome rates,
 mean return, the Shapley summary per feature, rating, fallbacks, explainer and model);
-`demonstrations` one row per game (outcome, length, round, excluded, source); `interview` one
+`demonstrations` one row per game (its number as the person saw it, outcome, length, round,
+excluded, source); `interview` one
 row per session and answered question. Every column has one fixed type, the same for every
 study (`export_columns`); CSV is always written (stdlib `csv`, with `schema.json` giving the
 types); Parquet needs pyarrow (`pip install 'wumpus-tui[parquet]'`) and is written with the
@@ -11,7 +12,8 @@ Arrow schema. A file that cannot be read, or holds a value its column cannot (a 
 stops a study's export. Writing is `export_write`'s: atomic, no link followed, 0600.
 
 Fields added by later schema versions (`excluded`, `learner`, the training weights) are read
-with defaults, so files from before and after them export alike.
+with defaults, so files from before and after them export alike; `confirm_endings` says
+whether a move that would end a game asked first (false for files from before the question).
 """
 
 from __future__ import annotations
@@ -44,7 +46,8 @@ ROUND_COLUMNS: tuple[str, ...] = column_names("rounds")
 """Columns of the rounds table, in order; a value not reached yet (e.g. no rating) is empty."""
 
 DEMONSTRATION_COLUMNS: tuple[str, ...] = column_names("demonstrations")
-"""Columns of the demonstrations table; `trained_in_rounds` lists rounds as "0;1"."""
+"""Columns of the demonstrations table; `game` is the number the person saw ("game 9": the
+session's ninth, left-out games counted); `trained_in_rounds` lists rounds as "0;1"."""
 
 INTERVIEW_COLUMNS: tuple[str, ...] = column_names("interview")
 """Columns of the interview table (long format: one row per answered question)."""
@@ -129,6 +132,7 @@ def _settings(session: Session) -> dict[str, Any]:
         "sampling": loop.sampling,
         "failure_weight": getattr(loop, "failure_weight", None),
         "recency_weight": getattr(loop, "recency_weight", None),
+        "confirm_endings": loop.confirm_endings,
         "map_name": world.map_name,
         "slip": world.slip,
         "monster_start": str(world.monster_start),
@@ -194,6 +198,7 @@ def demonstration_rows(session: Session) -> list[dict[str, Any]]:
             "learner": getattr(session.loop, "learner", "paper"),
             "slip": session.world.slip,
             "demonstration_id": demo.id,
+            "game": number,
             "round": demo.round,
             "source": demo.source,
             "outcome": demo.outcome,
@@ -203,7 +208,7 @@ def demonstration_rows(session: Session) -> list[dict[str, Any]]:
             "trained_in_rounds": ";".join(trained.get(demo.id, [])),
             "created_at": demo.created_at,
         }
-        for demo in session.demonstrations
+        for number, demo in enumerate(session.demonstrations, start=1)
     ]
 
 

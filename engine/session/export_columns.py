@@ -64,6 +64,12 @@ def _settings() -> tuple[Column, ...]:
         Column("sampling", _S, "how earlier games are drawn: uniform or recency"),
         Column("failure_weight", _F, "weight of a game that did not reach the goal"),
         Column("recency_weight", _F, "weight multiplier of a round's own new games"),
+        Column(
+            "confirm_endings",
+            _B,
+            "a move that would end the game in a hole or on the monster asked first "
+            "(false for sessions from before the question)",
+        ),
         Column("map_name", _S, "the map: 4x4, 8x8 or NxN"),
         Column("slip", _F, "probability that the ice slips"),
         Column("monster_start", _S, "'random' or the monster's start cell, as text"),
@@ -120,6 +126,7 @@ def _demonstrations() -> tuple[Column, ...]:
         Column("learner", _S, "reward learner"),
         Column("slip", _F, "probability that the ice slips"),
         Column("demonstration_id", _S, "the game's id in its session"),
+        Column("game", _I, "the game's number as the person saw it (left-out games counted)"),
         Column("round", _I, "the round the game was given for"),
         Column("source", _S, "human, naive, optimal or corrective"),
         Column("outcome", _S, "goal, hole, eaten or timeout"),
