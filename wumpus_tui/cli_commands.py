@@ -267,12 +267,13 @@ def run_consistency_command(args: argparse.Namespace) -> int:
         f"Consistency of {result.backend} ({result.model}) on session {session.id}, "
         f"round {index}: {result.runs} runs"
     )
-    modal = ", ".join(result.modal_set) or "nothing"
+    modal = ", ".join(result.modal_set) or "no change needed"
     print(
         f"  mean pairwise agreement (Jaccard) of the features to change: "
         f"{result.mean_pairwise_jaccard:.2f}"
     )
     print(f"  runs recommending the most common set ({modal}): {result.modal_set_share:.0%}")
+    print(f"  runs answering that no change is needed: {result.no_change_share:.0%}")
     print(f"  {'feature':<22}{'recommended in':>16}{'wanted change':>16}{'agreement':>12}")
     for change in result.changes:
         print(

@@ -43,11 +43,18 @@ class GameRow:
     """Rounds already trained on it."""
 
     def text(self) -> str:
-        """`game 4 · round 0 · fell into a hole · 7 steps · left out`."""
+        """`game 4 · round 0 · fell into a hole · 7 steps · learned from in rounds 0, 2`: which
+        rounds learned from it, so a game drawn again into a later round is seen to be."""
         steps = f"{self.steps} step{'s' if self.steps != 1 else ''}"
-        state = "left out" if self.excluded else "learned from"
-        if not self.excluded and not self.used_by:
-            state = "will be learned from"
+        if self.used_by:
+            rounds = ", ".join(str(r) for r in self.used_by)
+            used = f"learned from in round{'s' if len(self.used_by) != 1 else ''} {rounds}"
+        else:
+            used = ""
+        if self.excluded:
+            state = f"left out ({used})" if used else "left out"
+        else:
+            state = used or "will be learned from"
         outcome = GAME_OUTCOME_WORDS.get(self.outcome, self.outcome)
         return f"{self.label} · round {self.round} · {outcome} · {steps} · {state}"
 
@@ -93,7 +100,8 @@ def learned_from_line(session: Session, record: RoundRecord) -> str:
     """The round's training set in plain words, with the weights and the games left out.
 
     E.g. "Learned from 15 games (won games count fully, lost games 0.3×, this round's new
-    games 3×); left out: game 4".
+    games 3×); drawn again from earlier rounds: game 2, game 7; left out: game 4", so the
+    games an explanation names as "used again" can be found in the list.
     """
     ids = record.training_set
     if not ids:
@@ -110,6 +118,13 @@ def learned_from_line(session: Session, record: RoundRecord) -> str:
         how = ", ".join(parts)
     line = f"Learned from {_plural(len(ids), 'game')} ({how})"
     in_set = set(ids)
+    again = [
+        session.game_label(d.id)
+        for d in session.demonstrations
+        if d.id in in_set and d.round < record.index
+    ]
+    if again:
+        line += f"; drawn again from earlier rounds: {', '.join(again)}"
     left_out = [
         session.game_label(d.id)
         for d in session.demonstrations

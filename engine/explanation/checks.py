@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from engine.attribution.types import FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.types import Check, Explanation
 from engine.text_safety import matching_text
+
+if TYPE_CHECKING:
+    from engine.explanation.context import ExplanationContext
 
 _OPPOSITE = {"rises": "falls", "falls": "rises"}
 
@@ -250,6 +254,8 @@ def check_explanation(
     explanation: Explanation,
     summary: tuple[FeatureSummary, ...],
     figures: Sequence[EvaluationResult] = (),
+    *,
+    context: ExplanationContext | None = None,
 ) -> tuple[Check, ...]:
     """All checks of `explanation` against the round's computed `summary`.
 
@@ -258,8 +264,10 @@ def check_explanation(
     `failure_advice`: advice to fail on purpose, or a `closer` to a hole or the monster;
     an `information` check too when the claimed importance order disagrees with mean |phi|;
     with `figures` (the round's evaluation first, then earlier rounds'), a `contradiction`
-    for every rate the prose claims that none of them has (`number_checks`).
+    for every rate the prose claims that none of them has (`number_checks`); with `context`,
+    `needless_change`, `against_figures` and `self_contradiction` (`advice_checks`).
     """
+    from engine.explanation.advice_checks import advice_checks
     from engine.explanation.number_checks import number_checks
 
     return tuple(
@@ -270,4 +278,5 @@ def check_explanation(
             "\n".join([explanation.markdown, *(r.advice for r in explanation.recommendations)]),
             figures,
         )
+        + (advice_checks(explanation, context) if context is not None else [])
     )

@@ -50,7 +50,9 @@ class ConsistencyResult:
     change, over all pairs of runs (two empty sets agree fully); `modal_set_share`: share of
     runs whose set equals the most common one; `changes`: per feature, see `ChangeAgreement`;
     `fallbacks`: runs answered by the offline fallback (they inflate agreement);
-    `contradiction_runs`: runs with at least one `contradiction` check.
+    `contradiction_runs`: runs with at least one `contradiction` check; `no_change_share`:
+    share of runs that recommend no change at all ("no change needed" is an answer too: the
+    one every run should give for an agent at its best, and it counts in the agreement).
     """
 
     runs: int
@@ -62,6 +64,7 @@ class ConsistencyResult:
     changes: tuple[ChangeAgreement, ...]
     fallbacks: int
     contradiction_runs: int
+    no_change_share: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready values (for `wumpus-tui consistency --json` and session files)."""
@@ -75,6 +78,7 @@ class ConsistencyResult:
             "changes": [change.to_dict() for change in self.changes],
             "fallbacks": self.fallbacks,
             "contradiction_runs": self.contradiction_runs,
+            "no_change_share": self.no_change_share,
         }
 
 
@@ -125,6 +129,7 @@ def consistency_of(
         contradiction_runs=sum(
             any(c.kind == "contradiction" for c in e.checks) for e in explanations
         ),
+        no_change_share=sum(not s for s in sets) / runs,
     )
 
 

@@ -13,6 +13,7 @@ from engine.attribution.types import FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.catalogue import feature_catalogue
 from engine.explanation.prompts import EXPLANATION, MANUAL, load_template
+from engine.explanation.standing import Standing, best_win_rate
 from engine.features import FEATURE_NAMES
 from engine.world import WorldConfig
 
@@ -23,6 +24,29 @@ OUTCOME_WORDS = {
     "timeout": "ran out of moves",
 }
 """How a game ended, in words (plural: 'of the games, 7 reached the goal')."""
+
+
+@dataclass(frozen=True)
+class TrainingGame:
+    """One game a round learned from, as the person knows it.
+
+    `label` is the one number the person sees everywhere ("game 4": the session's fourth
+    game, games left out included); `round` the round it was played in; `drawn_again` says it
+    was drawn from an earlier round into this one (a person who played it long ago should be
+    told it was used again).
+    """
+
+    label: str
+    round: int
+    outcome: str
+    drawn_again: bool = False
+
+    def __post_init__(self) -> None:
+        """Reject outcomes the words do not know (why: they reach the prompt)."""
+        if self.outcome not in OUTCOME_WORDS:
+            raise ValueError(f"TrainingGame.outcome must be one of {sorted(OUTCOME_WORDS)}")
+        if self.round < 0:
+            raise ValueError(f"TrainingGame.round must be >= 0, got {self.round}")
 
 
 @dataclass(frozen=True)
@@ -38,6 +62,13 @@ class ExplanationContext:
     agent to stand), so the person can leave one out that they did not mean. `world` is
     kept as a `WorldConfig`; settings with its fields (a session's `WorldSettings`) are
     turned into one, so the prompt describes the map the world itself builds.
+
+    `training_games` names each game the round learned from (label, round, outcome, drawn
+    again), so advice can name the games it is about; `training_outcomes` is counted from them
+    when not given. `agent_exact` is the agent's exact evaluation when `evaluation` was
+    sampled, and `best_win_rate` the optimum's (None: computed from `world`, cached): the
+    agent is "at its best" by the exact figures (`standing`). `first_round_games` is how many
+    games round 0 had ("game 4, from your first 15").
     """
 
     world: WorldConfig
@@ -48,6 +79,10 @@ class ExplanationContext:
     training_outcomes: Mapping[str, int] = field(default_factory=dict)
     excluded_games: tuple[str, ...] = ()
     stalled_games: tuple[str, ...] = ()
+    training_games: tuple[TrainingGame, ...] = ()
+    agent_exact: EvaluationResult | None = None
+    best_win_rate: float | None = None
+    first_round_games: int | None = None
 
     def __post_init__(self) -> None:
         """Reject contexts that would make a misleading prompt (why: checks key on names)."""
@@ -71,6 +106,25 @@ class ExplanationContext:
         object.__setattr__(self, "training_outcomes", dict(self.training_outcomes))
         object.__setattr__(self, "excluded_games", tuple(self.excluded_games))
         object.__setattr__(self, "stalled_games", tuple(self.stalled_games))
+        object.__setattr__(self, "training_games", tuple(self.training_games))
+        if self.training_games and not self.training_outcomes:
+            counts: dict[str, int] = {}
+            for game in self.training_games:
+                counts[game.outcome] = counts.get(game.outcome, 0) + 1
+            object.__setattr__(self, "training_outcomes", counts)
+        if self.best_win_rate is not None and not 0.0 <= self.best_win_rate <= 1.0:
+            raise ValueError(f"best_win_rate must be in [0, 1], got {self.best_win_rate}")
+
+    @property
+    def standing(self) -> Standing:
+        """The agent's exact results against the best of its world (at its best or how far)."""
+        agent = self.agent_exact if self.agent_exact is not None else self.evaluation
+        best = best_win_rate(self.world) if self.best_win_rate is None else self.best_win_rate
+        return Standing(agent=agent, best=best)
+
+    def games_lost(self, outcome: str) -> tuple[TrainingGame, ...]:
+        """The training games that ended with `outcome`, in the order played."""
+        return tuple(game for game in self.training_games if game.outcome == outcome)
 
     def feature(self, name: str) -> FeatureSummary | None:
         """The summary row of feature `name`, or None if the round has none."""
@@ -204,6 +258,58 @@ def training_games_text(context: ExplanationContext) -> str:
             "These games the agent learned from ran out of moves: "
             f"{', '.join(context.stalled_games)}."
         )
+    if context.training_games:
+        lines += ["", "Each game it learned from (the person knows them by these numbers):"]
+        for game in context.training_games:
+            came = (
+                f"drawn again from round {game.round}"
+                if game.drawn_again
+                else f"played in round {game.round}"
+            )
+            lines.append(f"- {game.label}: {came}, {_SINGULAR_OUTCOME[game.outcome]}")
+        again = [game.label for game in context.training_games if game.drawn_again]
+        if again:
+            lines.append(
+                f"{len(again)} of them were drawn again from earlier rounds ({', '.join(again)}): "
+                "when advice is about one of these, say which round it came from and that it "
+                'was used again (for example "game 4, from your first 15, was used again").'
+            )
+    return "\n".join(lines)
+
+
+_SINGULAR_OUTCOME = {
+    "goal": "reached the goal",
+    "hole": "fell into a hole",
+    "eaten": "was caught by the monster",
+    "timeout": "ran out of moves",
+}
+
+
+def standing_text(context: ExplanationContext) -> str:
+    """Where the agent stands against the best this map allows, for the prompt."""
+    standing = context.standing
+    agent = standing.agent
+    exact = "computed exactly" if agent.episodes == 0 else f"over {agent.episodes} test games"
+    lines = [
+        f"- the best win rate any way of playing reaches on this map: {standing.best:.1%} "
+        "(computed exactly)",
+        f"- the agent's win rate ({exact}): {agent.win_rate:.1%}; it ran out of moves in "
+        f"{agent.timeout_rate:.1%}",
+        f"- gap to the best: {standing.gap_games} games of 100",
+    ]
+    if standing.at_best:
+        lines.append(
+            "- THE AGENT IS AT ITS BEST (within 2 points of the best and never out of moves). "
+            'Say so first, in plain words ("it wins as often as anyone can on this map"), '
+            "suggest finishing, give an EMPTY list of recommendations and assess no feature "
+            "as `wrong`: how the reward is shaped does not change how it plays now."
+        )
+    else:
+        lines.append(
+            "- The agent is below its best. Say first, in games out of 100, how far it is from "
+            'the best (for example "it wins 62 of 100 games; the best possible here is about '
+            '79").'
+        )
     return "\n".join(lines)
 
 
@@ -238,6 +344,7 @@ def build_prompt(context: ExplanationContext) -> str:
         metrics=metrics_text(context.evaluation),
         history=history_text(context),
         training_games=training_games_text(context),
+        standing=standing_text(context),
         effects_example=", ".join(f'"{n}": "rises | falls | negligible"' for n in names),
         assessments_example=", ".join(f'"{n}": "right | wrong | unclear"' for n in names),
         importance_example=", ".join(f'"{n}"' for n in names),

@@ -309,5 +309,5 @@ class LLMExplainer:
                     f"The reply from {service} could not be used: {malformed}.",
                 )
             figures = (context.evaluation, *reversed(context.previous))
-            checks = check_explanation(explanation, context.summary, figures)
+            checks = check_explanation(explanation, context.summary, figures, context=context)
             return explanation.model_copy(update={"checks": checks, **record})

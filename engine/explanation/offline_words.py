@@ -9,6 +9,9 @@ from __future__ import annotations
 from engine.attribution.types import FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.context import OUTCOME_WORDS, ExplanationContext
+from engine.explanation.effect_words import effect_label, verdict
+from engine.explanation.game_words import drawn_again_words
+from engine.explanation.standing import Standing
 
 TITLES = {
     "distance_to_goal": "Distance to the goal",
@@ -75,24 +78,46 @@ def training_games_text(context: ExplanationContext) -> str:
         ]
         if lost:
             text += f" Of the others, {', '.join(lost)}."
+    again = drawn_again_words(context.training_games, context.first_round_games)
+    if again:
+        text += f" Drawn again from earlier rounds: {again}."
     if context.excluded_games:
         names = ", ".join(context.excluded_games)
-        text += f" You left {names} out of learning, so the agent did not learn from them."
+        them = "it" if len(context.excluded_games) == 1 else "them"
+        text += f" You left {names} out of learning, so the agent did not learn from {them}."
     return text.strip()
 
 
-def details_lines(summary: tuple[FeatureSummary, ...], total: float) -> list[str]:
-    """The numbers behind the words, for whoever wants them (a details part, DESIGN §8)."""
+MARKS = {"right": " ✓", "wrong": " ✗", "none": ""}
+"""The chart's marks for right and wrong, in the Details part too."""
+
+
+def details_lines(
+    summary: tuple[FeatureSummary, ...], total: float, standing: Standing | None = None
+) -> list[str]:
+    """The numbers behind the words, for whoever wants them (a details part, DESIGN §8),
+    each feature read in the chart's words and marks, and the standing's figures."""
     lines = [
         "## Details",
         "",
         "Importance is each feature's share of the average absolute Shapley value; direction "
-        "runs from −1 (the score falls as the value grows) to +1 (it rises).",
+        "is the rank correlation of the feature's value with its Shapley value, from −1 (the "
+        "score falls as the value grows) to +1 (it rises); under ±0.2, or under 5% importance, "
+        "a feature has no clear pull.",
         "",
     ]
+    at_best = standing is not None and standing.at_best
     for item in summary:
+        mark = MARKS[verdict(item, at_best=at_best)]
         lines.append(
             f"- {title(item.name)}: importance {share(item, total)}, direction "
-            f"{direction_number(item)}, read as {item.effect}"
+            f"{direction_number(item)}: {effect_label(item, total)}{mark}"
         )
+    if standing is not None:
+        lines += [
+            "",
+            f"Best win rate on this map (exact): {standing.best:.1%}; the agent's (exact where "
+            f"known): {standing.agent.win_rate:.1%}; at its best: "
+            f"{'yes' if at_best else 'no'} (within 2 points of the best, never out of moves).",
+        ]
     return lines

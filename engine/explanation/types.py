@@ -12,7 +12,16 @@ from engine.safe_field import FeatureName, SafeText
 Backend = Literal["offline", "gemini", "openai"]
 Assessment = Literal["right", "wrong", "unclear"]
 Change = Literal["closer", "farther", "more_weight", "less_weight"]
-CheckKind = Literal["contradiction", "failure_advice", "malformed", "information", "error"]
+CheckKind = Literal[
+    "contradiction",
+    "failure_advice",
+    "malformed",
+    "information",
+    "error",
+    "needless_change",
+    "against_figures",
+    "self_contradiction",
+]
 
 
 class Recommendation(BaseModel):
@@ -30,7 +39,11 @@ class Check(BaseModel):
 
     `contradiction`: a claimed effect opposes the computed direction; `failure_advice`: the
     text advises failing on purpose; `malformed`: the reply had no usable structured part;
-    `information`: e.g. a claim about a negligible feature; `error`: the explainer failed.
+    `information`: e.g. a claim about a negligible feature; `error`: the explainer failed;
+    `needless_change`: a change asked of an agent at its best (or a feature called wrong
+    then); `against_figures`: a claim that the agent ignores the goal, the monster or the
+    holes while it never loses that way; `self_contradiction`: two pieces of advice that pull
+    opposite ways.
     """
 
     model_config = ConfigDict(frozen=True, extra="forbid")

@@ -19,7 +19,7 @@ from wumpus_tui.games import learned_from_line
 from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.session_edits import RoundChanged
 from wumpus_tui.widgets.round_history import RoundHistory
-from wumpus_tui.widgets.shap_chart import FEATURE_LABELS, ShapChart
+from wumpus_tui.widgets.shap_chart import AT_BEST_LEGEND, FEATURE_LABELS, ShapChart
 from wumpus_tui.widgets.shap_chart import LEGEND as CHART_LEGEND
 
 CHECK_TITLES = {
@@ -28,6 +28,9 @@ CHECK_TITLES = {
     "malformed": "⚠ Unusable reply",
     "error": "⚠ Explainer failed",
     "information": "ℹ Note",
+    "needless_change": "⚠ Not needed",
+    "against_figures": "⚠ Against the figures",
+    "self_contradiction": "⚠ Advice that pulls both ways",
 }
 
 
@@ -121,11 +124,16 @@ class ResultsScreen(WumpusScreen[None]):
 
     def compose(self) -> ComposeResult:
         """Heading and metrics; explanation on the left; checks, chart and history right."""
+        from engine.loop.explanation_context import round_standing  # engine.loop: not at start
+
         record = self.record
         condition = self.session.condition
-        ev = record.evaluation
-        wins = f": the agent won {ev.win_rate:.0%} of its games" if ev else ""
-        yield Static(f"Round {self.round_index} results{wins}", classes="heading")
+        # Where the agent stands against the best this map allows, from its exact results:
+        # the heading says it first, and an agent at its best has no pull called wrong.
+        standing = round_standing(self.session, self.round_index)
+        at_best = standing is not None and standing.at_best
+        heading = f": {standing.headline()}" if standing is not None else " results"
+        yield Static(f"Round {self.round_index}{heading}", classes="heading")
         yield Static(metrics_line(record), id="metrics")
         yield Static(PANEL_HINTS[False], id="panel-hint")
         with Horizontal(id="results-body"):
@@ -160,8 +168,9 @@ class ResultsScreen(WumpusScreen[None]):
                     )
                 if condition != "none":
                     yield Static("What the agent's reward depends on", classes="section")
-                    yield ShapChart(record.shap, id="shap")
-                    yield Static(CHART_LEGEND, classes="chart-note", markup=False)
+                    yield ShapChart(record.shap, at_best=at_best, id="shap")
+                    legend = AT_BEST_LEGEND if at_best else CHART_LEGEND
+                    yield Static(legend, classes="chart-note", markup=False)
                 yield Static("Rounds so far", classes="section")
                 yield RoundHistory(self.session.rounds[: self.round_index + 1], id="history")
                 learned = learned_from_line(self.session, record)

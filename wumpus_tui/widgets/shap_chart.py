@@ -2,10 +2,9 @@
 the agent in the chart's own words ("pulls toward the goal ✓").
 
 Why a text chart: users reach the app over SSH; bars of block characters need no graphics and
-read in monochrome. Why words and marks rather than "rises / falls": for a distance, a reward
-that falls as it grows draws the agent toward the thing, and asking a non-expert to invert a
-sign in their head is asking them to misread the chart (issue 13). ✓ and ✗ say right or wrong
-without colour; the feature names are the explanation's.
+read in monochrome. The words are the explanation's own (`engine.explanation.effect_words`:
+one vocabulary for chart, text and Details); ✓ and ✗ say right or wrong without colour, and
+are left out for an agent at its best, whose play the reward's shape no longer changes.
 """
 
 from __future__ import annotations
@@ -16,62 +15,33 @@ from rich.table import Table
 from rich.text import Text
 from textual.widgets import Static
 
-from engine.attribution.summary import negligible_reason
 from engine.attribution.types import FeatureSummary
-from engine.features import FEATURE_INTENT
+from engine.explanation.effect_words import effect_label, verdict
+from engine.explanation.offline_words import TITLES
 
-FEATURE_LABELS = {
-    "distance_to_goal": "Distance to the goal",
-    "distance_to_hole": "Distance to the nearest hole",
-    "monster_location": "Where the monster is",
-    "distance_to_monster": "Distance to the monster",
-    "agent_location": "Where the agent is",
-}
+FEATURE_LABELS = TITLES
 """The features' names, as the explanation text writes them."""
-
-PULL_WORDS = {
-    ("distance_to_goal", "falls"): "pulls toward the goal",
-    ("distance_to_goal", "rises"): "pushes away from the goal",
-    ("distance_to_hole", "falls"): "pushes toward the hole",
-    ("distance_to_hole", "rises"): "keeps away from the hole",
-    ("distance_to_monster", "falls"): "pulls toward the monster",
-    ("distance_to_monster", "rises"): "keeps clear of the monster",
-}
-"""What a distance's direction does to the agent: a reward that falls as the distance grows
-draws the agent toward the thing."""
-
-LOCATION_WORDS = {
-    "agent_location": "which square matters",
-    "monster_location": "which square matters",
-}
-"""A location has no right direction (a cell number has no order that matters)."""
-
-NEGLIGIBLE_WORDS = {
-    "mixed": "· mixed: no clear pull",
-    "unclear": "· unclear: too few seen",
-    "weak": "· weak: hardly counts",
-}
-"""Why a negligible feature has no direction: its reward rises and falls (mixed), it did not
-vary over the visited states (unclear), or it hardly counts (weak); the explanation says the
-same (`engine.attribution.summary.negligible_reason`)."""
 
 RIGHT, WRONG = "✓", "✗"
 
 LEGEND = f"{RIGHT} pulls the way the game rewards, {WRONG} the wrong way; a longer bar counts more."
 """The line under the chart."""
 
+AT_BEST_LEGEND = (
+    "The agent is at its best: how its reward is shaped no longer changes how it plays, so "
+    "no pull is right or wrong. A longer bar counts more."
+)
+"""The line under the chart of an agent at its best (no feature is called wrong then)."""
 
-def effect_word(item: FeatureSummary, total: float) -> str:
-    """What the feature does to the agent, with ✓ or ✗ where there is a right direction."""
+
+def effect_word(item: FeatureSummary, total: float, *, at_best: bool = False) -> str:
+    """What the feature does to the agent, in the explanation's words (`effect_words`), with
+    ✓ or ✗ where there is a right direction (none for an agent at its best)."""
+    label = effect_label(item, total)
     if item.effect == "negligible":
-        return NEGLIGIBLE_WORDS[negligible_reason(item.direction, item.mean_abs, total)]
-    if item.name in LOCATION_WORDS:
-        return LOCATION_WORDS[item.name]
-    words = PULL_WORDS.get((item.name, item.effect))
-    if words is None:
-        return item.effect
-    intent = FEATURE_INTENT.get(item.name)
-    return f"{words} {RIGHT if item.effect == intent else WRONG}"
+        return f"· {label}"
+    found = verdict(item, at_best=at_best)
+    return {"right": f"{label} {RIGHT}", "wrong": f"{label} {WRONG}"}.get(found, label)
 
 
 BAR_WIDTH = 5
@@ -85,7 +55,7 @@ def bar(fraction: float, width: int = BAR_WIDTH) -> str:
     return ("█" * full + partial).ljust(width)
 
 
-def shap_table(summary: Sequence[FeatureSummary]) -> Table:
+def shap_table(summary: Sequence[FeatureSummary], *, at_best: bool = False) -> Table:
     """The chart as a Rich table: bar and share, then the feature's name over its effect."""
     table = Table(box=None, show_header=False, pad_edge=False, expand=False, padding=(0, 1, 0, 0))
     table.add_column("importance", no_wrap=True)
@@ -98,7 +68,7 @@ def shap_table(summary: Sequence[FeatureSummary]) -> Table:
         name = Text(FEATURE_LABELS.get(item.name, item.name), style="bold")
         table.add_row(
             Text(f"{bar(item.mean_abs / biggest)} {share:4.0%}", style=style),
-            name + Text("\n") + Text(effect_word(item, total), style=style),
+            name + Text("\n") + Text(effect_word(item, total, at_best=at_best), style=style),
         )
     return table
 
@@ -106,13 +76,20 @@ def shap_table(summary: Sequence[FeatureSummary]) -> Table:
 class ShapChart(Static):
     """Shows a Shapley summary (attributes down: the screen hands it the records)."""
 
-    def __init__(self, summary: Sequence[FeatureSummary] | None, *, id: str | None = None):
+    def __init__(
+        self,
+        summary: Sequence[FeatureSummary] | None,
+        *,
+        at_best: bool = False,
+        id: str | None = None,
+    ):
         super().__init__(id=id)
         self.summary = tuple(summary or ())
+        self.at_best = at_best
 
     def on_mount(self) -> None:
         """Draw the chart once; a round's summary never changes."""
         if self.summary:
-            self.update(shap_table(self.summary))
+            self.update(shap_table(self.summary, at_best=self.at_best))
         else:
             self.update("No Shapley values for this round.")

@@ -18,6 +18,7 @@ from engine.explanation.catalogue import feature_catalogue
 from engine.explanation.checks import HARMFUL_CHANGES, advises_failure
 from engine.explanation.context import ExplanationContext
 from engine.explanation.offline import OUTCOME_ADVICE_RATE
+from engine.explanation.standing import NEVER_RATE
 
 INTENT = {
     "distance_to_goal": "falls",
@@ -91,11 +92,13 @@ def test_offline_never_contradicts_the_numbers(context: ExplanationContext) -> N
     explanation = OfflineExplainer().explain(context)
     summary = {item.name: item for item in context.summary}
     assert explanation.effects == {name: item.effect for name, item in summary.items()}
-    assert check_explanation(explanation, context.summary) == ()
+    assert check_explanation(explanation, context.summary, context=context) == ()
     assert explanation.checks == ()
+    at_best = context.standing.at_best
+    assert explanation.markdown.startswith(context.standing.sentence())
     assert advises_failure(explanation.markdown) is None
     for name, item in summary.items():
-        line = _line_of(explanation.markdown, name).split(" That is")[0]  # the reading alone
+        line = _line_of(explanation.markdown, name).split(" That ")[0].split(" It costs")[0]
         if item.effect == "negligible":
             total = sum(other.mean_abs for other in context.summary)
             share = item.mean_abs / total if total else 0.0
@@ -113,7 +116,10 @@ def test_offline_never_contradicts_the_numbers(context: ExplanationContext) -> N
             expected = "bottom-right" if item.effect == "rises" else "top-left"
             assert expected in line
         intent = INTENT[name]
-        if intent is None or item.effect == "negligible":
+        if at_best:
+            assert explanation.assessments[name] == "unclear"
+            assert "wrong for the task" not in explanation.markdown
+        elif intent is None or item.effect == "negligible":
             assert explanation.assessments[name] == "unclear"
         else:
             assert explanation.assessments[name] == ("right" if item.effect == intent else "wrong")
@@ -124,15 +130,24 @@ def test_offline_never_contradicts_the_numbers(context: ExplanationContext) -> N
         assert rec.change == TOWARD[INTENT[rec.feature]]
     counts = context.training_outcomes
     games = sum(counts.values()) or 1
-    losses = {
-        "distance_to_monster": max(context.evaluation.eaten_rate, counts.get("eaten", 0) / games),
-        "distance_to_hole": max(context.evaluation.hole_rate, counts.get("hole", 0) / games),
-        "distance_to_goal": max(context.evaluation.timeout_rate, counts.get("timeout", 0) / games),
+    ev = context.evaluation
+    lost = {
+        "distance_to_monster": (ev.eaten_rate, counts.get("eaten", 0)),
+        "distance_to_hole": (ev.hole_rate, counts.get("hole", 0)),
+        "distance_to_goal": (ev.timeout_rate, counts.get("timeout", 0)),
     }
     for name, item in summary.items():
-        needs_change = INTENT[name] is not None and item.effect != INTENT[name]
-        needs_change |= losses.get(name, 0.0) >= OUTCOME_ADVICE_RATE
-        assert (name in wanted) == needs_change
+        if name not in lost:
+            assert name not in wanted
+            continue
+        rate, n = lost[name]
+        happened = rate >= NEVER_RATE or n > 0
+        needs_change = item.effect != INTENT[name] or max(rate, n / games) >= OUTCOME_ADVICE_RATE
+        assert (name in wanted) == (needs_change and happened and not at_best)
+    costs = [
+        max(lost[r.feature][0], lost[r.feature][1] / games) for r in explanation.recommendations
+    ]
+    assert costs == sorted(costs, reverse=True)  # the costliest first
     assert re.search(r"\bindex\b", explanation.markdown, re.IGNORECASE) is None
     assert explanation.importance is not None and set(explanation.importance) == set(NAMES)
 
@@ -146,6 +161,7 @@ def test_drawn_toward_monster_gets_farther_in_plain_words() -> None:
     assert [r.change for r in monster] == ["farther"]
     advice = monster[0].advice
     assert "Keep well away from the monster" in advice and "wait or go around" in advice
+    assert "caught by the monster in 41 of 100 games" in advice
     assert explanation.recommendations[0].feature == "distance_to_monster"  # the wrong one first
     md = explanation.markdown
     for section in (
@@ -192,23 +208,49 @@ def test_right_but_too_weak_directions_still_ask_to_keep_away() -> None:
     explanation = OfflineExplainer().explain(context)
     wanted = {rec.feature: rec for rec in explanation.recommendations}
     assert wanted["distance_to_monster"].change == "farther"
-    assert "caught by the monster in 41% of its games" in wanted["distance_to_monster"].advice
+    assert "caught by the monster in 41 of 100 games" in wanted["distance_to_monster"].advice
     assert wanted["distance_to_hole"].change == "farther"
-    assert "fell into a hole in 20%" in wanted["distance_to_hole"].advice
+    assert "fell into a hole in 20 of 100 games" in wanted["distance_to_hole"].advice
     assert explanation.checks == ()
 
 
 @pytest.mark.parametrize("slip", [0.0, 0.1, 0.2])
 def test_hole_advice_speaks_of_slips_only_on_slippery_ice(slip: float) -> None:
-    """On ice that does not slip, the reason for keeping clear of holes must not be a slip."""
+    """On ice that does not slip, the reason for keeping clear of holes must not be a slip;
+    on the 4x4 map every route passes next to a hole, so the advice is to step past holes,
+    never into one, not to keep a cell away from them."""
     context = replace(make_context(ALL_RIGHT), world=world(slip))  # holes in 20% of games
     hole = next(
         rec
         for rec in OfflineExplainer().explain(context).recommendations
         if rec.feature == "distance_to_hole"
     )
-    assert hole.change == "farther" and "Stay" in hole.advice
+    assert hole.change == "farther" and "step past the holes" in hole.advice
+    assert "never into one" in hole.advice and "keeps a cell" not in hole.advice
     assert ("slip" in hole.advice) == (slip > 0), hole.advice
+
+
+@pytest.mark.parametrize(
+    ("rows", "route"),
+    [
+        (("SFFF", "FHFH", "FFFH", "HFFG"), "none"),  # the 4x4 map: the goal's sides too
+        (("SFFFFF", "FFFFFF", "HFHFFF", "FFFFFF", "FFFFFH", "FFFFFG"), "clear_longer"),
+        (("SFFFF", "FFFFF", "HFFFF", "FFFFF", "FFFFG"), "clear_shortest"),
+    ],
+)
+def test_hole_advice_is_worded_from_the_maps_geometry(rows: tuple[str, ...], route: str) -> None:
+    """Keep a cell away where a shortest route allows it; else step past, never into one."""
+    from engine.explanation.map_advice import advice_for_route, route_of
+    from engine.world.maps import WorldMap
+
+    assert route_of(WorldMap("test", rows, track=(1,))) == route
+    words = {
+        "none": "Every way to the goal passes next to a hole",
+        "clear_longer": "step past the holes, never into one",
+        "clear_shortest": "keeps a cell between you and the holes",
+    }
+    assert words[route] in advice_for_route(route, slippery=False)
+    assert "slip" in advice_for_route(route, slippery=True)
 
 
 def test_offline_is_the_default_and_deterministic() -> None:

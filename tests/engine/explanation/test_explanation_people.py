@@ -31,7 +31,7 @@ def test_an_agent_that_stands_still_is_told_to_head_for_the_goal() -> None:
     explanation = _explain(evaluation=STANDING_STILL)
     first = explanation.recommendations[0]
     assert (first.feature, first.change) == ("distance_to_goal", "closer")
-    assert "ran out of moves (it stood still or walked in circles) in 100%" in first.advice
+    assert "ran out of moves (it stood still or walked in circles) in 100 of 100" in first.advice
     assert "not for standing still" in first.advice
     assert "ran out of moves" in explanation.markdown
     assert explanation.checks == ()
@@ -56,10 +56,10 @@ def test_advice_starts_with_the_outcome_that_cost_the_most_games() -> None:
 
 
 def test_the_games_learned_from_count_too() -> None:
-    """An agent that wins every test game still hears that a third of the person's games
-    were caught: those games are drawn again into later rounds."""
-    perfect = STANDING_STILL.model_copy(
-        update={"win_rate": 1.0, "timeout_rate": 0.0, "mean_return": 44.0}
+    """An agent below its best that is never caught in its test games still hears that a
+    third of the person's games were caught: those games are drawn again into later rounds."""
+    never_caught = STANDING_STILL.model_copy(
+        update={"win_rate": 0.6, "timeout_rate": 0.0, "hole_rate": 0.4, "mean_return": 20.0}
     )
     rhos = {
         "distance_to_goal": -0.8,
@@ -70,7 +70,7 @@ def test_the_games_learned_from_count_too() -> None:
     }
     context = replace(
         make_context(rhos),
-        evaluation=perfect,
+        evaluation=never_caught,
         training_outcomes={"goal": 10, "eaten": 5},
     )
     explanation = OfflineExplainer().explain(context)
@@ -79,6 +79,7 @@ def test_the_games_learned_from_count_too() -> None:
         "5 of the games it learned from were caught by the monster" in advice["distance_to_monster"]
     )
     assert "learned from 15 of your games; 10 of them reached the goal" in explanation.markdown
+    assert explanation.checks == ()
 
 
 def test_plain_words_with_the_numbers_kept_in_a_details_part() -> None:
