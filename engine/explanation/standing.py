@@ -69,7 +69,7 @@ class Standing:
     def headline(self) -> str:
         """The standing in a few words, for a screen's heading."""
         if self.at_best:
-            return "the agent is at its best: it wins as often as anyone can on this map"
+            return "the agent is at its best: it wins as often as anyone can here"
         return (
             f"the agent wins {of_100(self.agent.win_rate)} of 100 games; the best possible "
             f"here is about {of_100(self.best)}"

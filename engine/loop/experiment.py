@@ -2,7 +2,8 @@
 
 For every slip level and seed, one simulated session: 15 naive demonstrations, round 0, then
 `rounds` corrective rounds of 5 new demonstrations (by the corrective demonstrator, reading the
-round's feedback under the study condition) plus 10 drawn from the earlier ones. It returns one
+round's feedback under the study condition) plus 10 drawn from the earlier ones. Under
+`explained`, a person told that the agent is at its best finishes (`finishes`). It returns one
 row per round, in the shape of the paper's Table 1, and optionally writes every session file.
 Sessions run in parallel processes (`engine.loop.parallel`).
 """
@@ -205,6 +206,19 @@ def round_row(slip: float, seed: int, session: Session, index: int) -> dict[str,
     }
 
 
+def finishes(session: Session, index: int) -> bool:
+    """Whether the simulated person finishes after round `index`: under `explained` the
+    explanation of an agent at its best says so first and suggests finishing (DESIGN §8), and
+    the person does; the later rows then report the agent they finished with (no more games,
+    `train_seconds` 0). Under `shap-only` and `none` nothing suggests it, and they play on."""
+    from engine.loop.explanation_context import round_standing
+
+    if session.condition != "explained":
+        return False
+    standing = round_standing(session, index)
+    return standing is not None and standing.at_best
+
+
 def new_simulated_session(settings: ExperimentSettings, slip: float, seed: int) -> Session:
     """An empty session for one simulated run, with a fresh id and the experiment's settings."""
     from engine.session.ids import make_session_id
@@ -279,7 +293,17 @@ def simulate_session(
     session = session.changed(demonstrations=first)
     demonstrator = CorrectiveDemonstrator()
     rows: list[dict[str, Any]] = []
+    finished_at: int | None = None
     for index in range(settings.rounds + 1):
+        if finished_at is not None:
+            # The person finished with the agent at its best: later rounds report that agent.
+            carried = round_row(slip, seed, session, finished_at)
+            rows.append({**carried, "round": index, "train_seconds": 0.0})
+            if progress is not None:
+                progress(
+                    ExperimentProgress(slip, seed, index, settings.rounds, None, finished=True)
+                )
+            continue
         if index > 0:
             session = session.with_round_changes(index - 1, choice="correct")
             previous = session.rounds[index - 1]
@@ -308,6 +332,8 @@ def simulate_session(
         rows.append(round_row(slip, seed, session, index))
         if progress is not None:
             progress(ExperimentProgress(slip, seed, index, settings.rounds, None, finished=True))
+        if finishes(session, index):
+            finished_at = index
     session = session.with_round_changes(len(session.rounds) - 1, choice="finish")
     save(session)
     return rows, session

@@ -45,11 +45,13 @@ def saved_session(
     slip: float = 0.0,
     reviewed: bool = False,
     contradiction: bool = False,
+    last_win: float | None = None,
 ) -> Session:
     """Write a session with `demonstrations` for round 0 and `rounds` finished rounds.
 
     Each finished round but the last is rated and followed by its 5 corrective ones. With
-    `contradiction` the last round's explanation is an LLM reply the real checks contradict.
+    `contradiction` the last round's explanation is an LLM reply the real checks contradict;
+    `last_win` sets the last round's win rate (1.0 at slip 0: an agent at its best).
     """
     store = SessionStore(folder)
     session = store.new_session(name, world=WorldSettings(slip=slip))
@@ -60,6 +62,8 @@ def saved_session(
             session = add_demonstrations(session, 5, index, seed=index)
         last = index == rounds - 1
         win = [0.52, 0.74, 0.9][index % 3]
+        if last and last_win is not None:
+            win = last_win
         session = fill_round(session, index, win=win, contradiction=contradiction and last)
         if index < rounds - 1:
             record = session.rounds[index]

@@ -13,7 +13,6 @@ import os
 import random
 import threading
 import time
-from collections import Counter
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -22,9 +21,9 @@ from engine.demonstrations import Demonstration
 from engine.errors import Cancelled
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.checks import check_explanation
-from engine.explanation.context import ExplanationContext
 from engine.explanation.offline import offline_explanation
 from engine.explanation.types import Explanation, Recommendation
+from engine.loop.explanation_context import explanation_context
 from engine.loop.weights import demonstration_weights
 from engine.planning import optimal_policy
 from engine.session import RoundRecord, Session, Storage, session_status
@@ -79,28 +78,12 @@ drawn toward the monster): the one way a round shows a contradiction, since the 
 explainer reads its words from the same numbers as the checks."""
 
 
-def explanation(
-    session: Session,
-    index: int,
-    win: float,
-    training_ids: list[str],
-    *,
-    contradiction: bool = False,
-) -> Explanation:
-    """The round's explanation as the pipeline makes it, with the real checks
-    (`engine.explanation.checks`): the offline explainer's, or with `contradiction` an LLM
-    reply that contradicts the Shapley values."""
-    training = [session.demonstration(i) for i in training_ids]
-    left_out = [d for d in session.demonstrations if d.round <= index and d.excluded]
-    context = ExplanationContext(
-        world=session.world.to_config(),
-        summary=SUMMARY,
-        evaluation=evaluation(win),
-        round_number=index,
-        previous=tuple(r.evaluation for r in session.rounds[:index] if r.evaluation),
-        training_outcomes=Counter(d.outcome for d in training),
-        excluded_games=tuple(session.game_label(d.id) for d in left_out),
-    )
+def explanation(session: Session, index: int, *, contradiction: bool = False) -> Explanation:
+    """Round `index`'s explanation as the pipeline makes it, from the context the pipeline
+    gives (`explanation_context`), with the real checks (`engine.explanation.checks`): the
+    offline explainer's, or with `contradiction` an LLM reply that contradicts the Shapley
+    values."""
+    context = explanation_context(session, index)
     if not contradiction:
         return offline_explanation(context)
     claimed = Explanation(
@@ -117,11 +100,14 @@ def explanation(
             ),
         ),
     )
-    return claimed.model_copy(update={"checks": check_explanation(claimed, SUMMARY)})
+    checks = check_explanation(claimed, SUMMARY, context=context)
+    return claimed.model_copy(update={"checks": checks})
 
 
 def evaluation(win: float) -> EvaluationResult:
-    """Fixed outcome rates around a win rate."""
+    """Fixed outcome rates around a win rate, given as exact figures (episodes 0): the
+    results screen judges the agent's standing on exact figures, and re-evaluating the
+    fake's optimal policy would contradict the fixed rates."""
     eaten = round((1 - win) * 0.7, 3)
     hole = round((1 - win) * 0.2, 3)
     return EvaluationResult(
@@ -130,7 +116,7 @@ def evaluation(win: float) -> EvaluationResult:
         eaten_rate=eaten,
         hole_rate=hole,
         timeout_rate=round(1 - win - eaten - hole, 3),
-        episodes=1000,
+        episodes=0,
     )
 
 
@@ -160,10 +146,11 @@ def fill_round(
         training_seconds=1.5,
         evaluation=evaluation(win),
         shap=list(SUMMARY),
-        explanation=explanation(session, index, win, ids + sampled, contradiction=contradiction),
         stages_done=["trained", "evaluated", "attributed", "explained"],
     )
-    return session.changed(rounds=[*session.rounds[:index], record])
+    session = session.changed(rounds=[*session.rounds[:index], record])
+    told = explanation(session, index, contradiction=contradiction)
+    return session.with_round_changes(index, explanation=told)
 
 
 def add_demonstrations(session: Session, n: int, round_index: int, seed: int = 0) -> Session:

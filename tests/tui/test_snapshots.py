@@ -134,6 +134,13 @@ def test_results_with_contradiction(snap_compare, sessions_dir: Path) -> None:
     assert snap_compare(build_app(sessions_dir), press=["enter"])
 
 
+def test_results_at_its_best(snap_compare, sessions_dir: Path) -> None:
+    # Round 1 of an agent that wins every game at slip 0 (issue 20): the heading and the
+    # text say it is at its best, no advice, no pull marked wrong in the chart.
+    saved_session(sessions_dir, "Alice", rounds=2, last_win=1.0)
+    assert snap_compare(build_app(sessions_dir), press=["enter"])
+
+
 def test_results_round_two_large(snap_compare, sessions_dir: Path) -> None:
     # The offline explainer's own text and checks for round 2, with its Details part.
     saved_session(sessions_dir, "Alice", rounds=2)

@@ -129,11 +129,17 @@ class ResultsScreen(WumpusScreen[None]):
         record = self.record
         condition = self.session.condition
         # Where the agent stands against the best this map allows, from its exact results:
-        # the heading says it first, and an agent at its best has no pull called wrong.
+        # the heading says it first, and an agent at its best has no pull called wrong. The
+        # `none` condition shows the results only, as it always did.
         standing = round_standing(self.session, self.round_index)
         at_best = standing is not None and standing.at_best
-        heading = f": {standing.headline()}" if standing is not None else " results"
-        yield Static(f"Round {self.round_index}{heading}", classes="heading")
+        ev = record.evaluation
+        if standing is not None and condition != "none":
+            heading = f"Round {self.round_index} · {standing.headline()}"
+        else:
+            wins = f": the agent won {ev.win_rate:.0%} of its games" if ev else ""
+            heading = f"Round {self.round_index} results{wins}"
+        yield Static(heading, classes="heading")
         yield Static(metrics_line(record), id="metrics")
         yield Static(PANEL_HINTS[False], id="panel-hint")
         with Horizontal(id="results-body"):

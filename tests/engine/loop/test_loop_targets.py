@@ -14,7 +14,7 @@ from typing import Any
 import pytest
 from float_tolerance import float_differences
 
-from engine.loop.experiment import ExperimentSettings, run_experiment
+from engine.loop.experiment import ExperimentResult, ExperimentSettings, run_experiment
 from engine.loop.intervals import cell_values, paired_difference
 
 OPTIMUM = {0.0: 1.00, 0.1: 0.7945, 0.2: 0.6040}
@@ -39,15 +39,95 @@ seed 0, exact evaluation), stored bit for bit: `learner: paper` must keep reprod
 
 
 @pytest.fixture(scope="module")
-def rows() -> list[dict[str, Any]]:
-    """Every row of both conditions over seeds 0-9."""
-    out: list[dict[str, Any]] = []
-    for condition in ("explained", "none"):
-        settings = ExperimentSettings(
-            seeds=SEEDS, rounds=2, condition=condition, exact_evaluation=True
+def results() -> dict[str, ExperimentResult]:
+    """Both conditions over seeds 0-9, with their sessions (the explanations are checked)."""
+    return {
+        condition: run_experiment(
+            ExperimentSettings(seeds=SEEDS, rounds=2, condition=condition, exact_evaluation=True)
         )
-        out += run_experiment(settings).rows
-    return out
+        for condition in ("explained", "none")
+    }
+
+
+@pytest.fixture(scope="module")
+def rows(results: dict[str, ExperimentResult]) -> list[dict[str, Any]]:
+    """Every row of both conditions over seeds 0-9."""
+    return [row for result in results.values() for row in result.rows]
+
+
+NEW_CHECKS = {"needless_change", "against_figures", "self_contradiction"}
+"""The checks of advice against the figures and itself (DESIGN §8), which the offline
+explainer must never trigger."""
+
+
+def test_the_offline_advice_never_goes_against_the_figures_or_itself(
+    results: dict[str, ExperimentResult],
+) -> None:
+    """Over the loop's 10 seeds x 3 slips x 3 rounds the offline explanation triggers none of
+    the new checks (nor any other); an agent at its best is told so first, gets no
+    recommendation and has no feature called wrong; one below it hears the gap in games.
+    The explanations are the ones the loop stored: nothing is trained again for this test."""
+    from engine.loop.explanation_context import explanation_context
+
+    sessions = results["explained"].sessions
+    assert len(sessions) == len(SEEDS) * len(OPTIMUM)
+    at_best = below = 0
+    for session in sessions:
+        for record in session.rounds:
+            explanation = record.explanation
+            assert explanation is not None and explanation.backend == "offline"
+            kinds = {check.kind for check in explanation.checks}
+            where = f"{session.id} round {record.index}: {explanation.checks}"
+            assert not kinds & NEW_CHECKS, where
+            assert not kinds, where
+            context = explanation_context(session, record.index)
+            standing = context.standing
+            assert explanation.markdown.startswith(standing.sentence()), where
+            if standing.at_best:
+                at_best += 1
+                assert explanation.recommendations == (), where
+                assert "wins as often as anyone can on this map" in explanation.markdown
+                assert "wrong for the task" not in explanation.markdown, where
+                assert "wrong" not in explanation.assessments.values(), where
+            else:
+                below += 1
+                assert f"the best possible here is about {round(100 * standing.best)}" in (
+                    explanation.markdown
+                ), where
+    print(f"rounds at their best: {at_best}, below: {below}")
+    assert at_best and below  # both kinds of round were seen
+
+
+def test_a_person_told_the_agent_is_at_its_best_finishes(
+    results: dict[str, ExperimentResult],
+) -> None:
+    """The loop's rounds at their best (round 1 at slip 0 in most seeds, after the monster
+    advice of round 0) get no recommendation and the at-best sentence, and the simulated
+    person, as the text suggests, finishes: no more rounds are trained, and the later rows
+    report the agent they finished with."""
+    from engine.loop.explanation_context import round_standing
+
+    explained = results["explained"]
+    slip0 = [s for s in explained.sessions if s.world.slip == 0.0]
+    assert sum(round_standing(s, 1).at_best for s in slip0 if len(s.rounds) > 1) >= 3  # type: ignore[union-attr]
+    for session in explained.sessions:
+        last = session.rounds[-1]
+        standing = round_standing(session, last.index)
+        assert standing is not None
+        if len(session.rounds) < 3:  # finished early: its last round was at its best
+            assert standing.at_best and last.choice == "finish"
+            assert last.explanation is not None and last.explanation.recommendations == ()
+        assert all(not round_standing(session, r.index).at_best for r in session.rounds[:-1])  # type: ignore[union-attr]
+        rows = [
+            row
+            for row in explained.rows
+            if row["slip"] == session.world.slip and row["seed"] == session.loop.seed
+        ]
+        assert [row["round"] for row in rows] == [0, 1, 2]
+        for row in rows[len(session.rounds) :]:
+            assert row["win_rate"] == last.evaluation.win_rate and row["train_seconds"] == 0.0  # type: ignore[union-attr]
+    assert any(len(s.rounds) < 3 for s in explained.sessions)
+    assert all(len(s.rounds) == 3 for s in results["none"].sessions)
 
 
 def _means(rows: Sequence[Mapping[str, Any]], condition: str) -> dict[tuple[float, int], float]:
