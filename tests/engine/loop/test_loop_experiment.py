@@ -10,13 +10,15 @@ from engine.session import SessionStore
 
 
 def test_rows_and_session_files(tmp_path: Path) -> None:
+    # Slip 0.2, seed 0: round 0 is below its best, so the simulated person plays on (at slip
+    # 0.1 that round is at its best and they would finish: test_loop_targets.py).
     settings = ExperimentSettings(
-        slips=(0.1,), rounds=1, episodes=50, sessions_dir=tmp_path, workers=1
+        slips=(0.2,), rounds=1, episodes=50, sessions_dir=tmp_path, workers=1
     )
     result = run_experiment(settings)
     assert [tuple(row) for row in result.rows] == [ROW_KEYS] * 2
     assert [row["round"] for row in result.rows] == [0, 1]
-    assert all(row["episodes"] == 50 and row["slip"] == 0.1 for row in result.rows)
+    assert all(row["episodes"] == 50 and row["slip"] == 0.2 for row in result.rows)
     entries = SessionStore(tmp_path).list()
     assert len(entries) == 1 and entries[0].ok
     saved = SessionStore(tmp_path).load(entries[0].path)
