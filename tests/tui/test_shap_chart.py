@@ -94,3 +94,33 @@ def test_bar_lengths_in_eighths() -> None:
     assert bar(1.0) == "█" * 5
     assert bar(0.0) == " " * 5
     assert bar(0.5 + 1 / 40) == "██▋  "
+
+
+def test_chart_text_and_details_speak_of_an_effect_in_one_vocabulary() -> None:
+    """The hand-played session read "mixed: no clear pull" in the chart and "read as
+    negligible" in the Details part: now the three say the same words, marks included."""
+    from engine.explanation.offline import offline_explanation
+    from tests.engine.explanation.explanation_helpers import make_context
+    from wumpus_tui.widgets.shap_chart import effect_word
+
+    rhos = {
+        "distance_to_goal": 0.05,  # mixed
+        "distance_to_hole": 0.5,
+        "monster_location": None,  # unclear
+        "distance_to_monster": -0.62,  # wrong
+        "agent_location": 0.44,
+    }
+    context = make_context(rhos)
+    markdown = offline_explanation(context).markdown
+    text, details = markdown.split("## Details")
+    total = sum(item.mean_abs for item in context.summary)
+    for item in context.summary:
+        words = effect_word(item, total).removeprefix("· ")
+        label = words.removesuffix(" ✓").removesuffix(" ✗")
+        title = EXPLANATION_TITLES[item.name]
+        detail = next(line for line in details.splitlines() if line.startswith(f"- {title}:"))
+        assert detail.endswith(f": {words}"), (detail, words)
+        readings = text.split("## What the values say about the model")[1]
+        reading = next(line for line in readings.splitlines() if line.startswith(f"- **{title}**"))
+        assert f"*{label}*" in reading, (reading, label)
+    assert "negligible" not in markdown and "read as" not in markdown
