@@ -48,8 +48,12 @@ def untrained_example(slip: float, seed: int = 0) -> Session:
     return session.changed(demonstrations=demonstrations)
 
 
-def two_round_example(slip: float = 0.0, seed: int = 0) -> Session:
-    """Round 0 on naive demonstrations, then a corrective round 1; both explained."""
+def two_round_example(slip: float = 0.0, seed: int = 1) -> Session:
+    """Round 0 on naive demonstrations, then a corrective round 1; both explained.
+
+    Seed 1: its round 0 is below its best (caught by the monster), so the explanation has
+    advice to follow, and round 1 is at its best. Seed 0's round 0 is already at its best,
+    where the explanation asks for nothing and suggests finishing."""
     session = untrained_example(slip, seed).model_copy(
         update={"id": TWO_ROUNDS_ID, "name": f"Example: two rounds, slip {slip:g}"}
     )
