@@ -380,5 +380,5 @@ class LLMExplainer:
                 )
             explanation = self._received(explanation, record)
             figures = (context.evaluation, *reversed(context.previous))
-            checks = check_explanation(explanation, context.summary, figures)
+            checks = check_explanation(explanation, context.summary, figures, context=context)
             return explanation.model_copy(update={"checks": checks})
