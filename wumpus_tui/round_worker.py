@@ -218,8 +218,10 @@ class RoundWorker:
             screen.show_cancelled()
 
     def failed(self, message: RoundFailed) -> None:
-        """Explain the failure in plain words; the traceback goes to the log."""
+        """Explain the failure in plain words; the traceback goes to the log. The run is
+        over (every stage it finished was posted, and saved, before this message)."""
         if self.listens(message.run):
+            self.close()
             self._failed(message.run.round_index, message.error, message.details)
 
     def _failed(self, round_index: int, error: BaseException, details: str) -> None:
