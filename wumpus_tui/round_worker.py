@@ -59,6 +59,8 @@ class RoundRun:
         self.round_index = round_index
         self.done = threading.Event()
         """Set when the thread has returned."""
+        self.thread: threading.Thread | None = None
+        """The thread that runs it (started just after the App's current message)."""
         self.stop_asked = threading.Event()
         """Set by the App to ask the thread to stop at its next `should_stop` check."""
         self.closed = False
@@ -124,7 +126,10 @@ class RoundWorker:
             daemon=True,
         )
         self._threads.append(thread)
-        thread.start()
+        run.thread = thread
+        # After the message being handled, as Textual starts a worker: the screen that
+        # follows the round (pushed just before) mounts before a fast round can finish.
+        self._app.call_next(thread.start)
         self._refresh_keys()
         return run
 
@@ -155,7 +160,8 @@ class RoundWorker:
         if run is None or run.closed:
             return None
         self.cancel()
-        if not run.done.is_set():
+        started = run.thread is None or run.thread.ident is not None
+        if started and not run.done.is_set():  # one not started stops at its first check
             await asyncio.to_thread(run.done.wait, timeout)
         self.close()
         return run.latest
