@@ -16,32 +16,15 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any, Literal, TypeVar, get_args
 
-from engine.errors import WumpusError
+from engine.loop.job_errors import ClusterError, JobFailed
+
+__all__ = ["CLUSTERS", "Cluster", "ClusterError", "JobFailed", "check_cluster", "run_jobs"]
 
 Result = TypeVar("Result")
 Cluster = Literal["local", "ray"]
 """`local`: a process pool on this machine's cores; `ray`: Ray tasks (a local Ray started for
 the run, or a running cluster joined by its address)."""
 CLUSTERS: tuple[str, ...] = get_args(Cluster)
-
-RAY_INSTALL = "pip install 'wumpus-tui[cluster]'"
-"""The line that installs Ray beside this package (the `cluster` extra)."""
-
-
-class ClusterError(WumpusError):
-    """The chosen executor cannot run (Ray missing, a cluster that cannot be reached)."""
-
-
-class JobFailed(WumpusError):
-    """A job failed for good: on Ray, its worker died twice (the first death is retried).
-
-    `index` is the job's position in `jobs`, so the caller can name it in its own words (an
-    experiment says which slip and seed)."""
-
-    def __init__(self, index: int, reason: str) -> None:
-        super().__init__(reason)
-        self.index = index
-        self.reason = reason
 
 
 def check_cluster(cluster: str) -> Cluster:

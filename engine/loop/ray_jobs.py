@@ -26,7 +26,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from engine.loop.cluster import RAY_INSTALL, ClusterError, JobFailed
+from engine.loop.job_errors import RAY_INSTALL, ClusterError, JobFailed
 
 if TYPE_CHECKING:
     from ray.util.queue import Queue
