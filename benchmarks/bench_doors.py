@@ -50,9 +50,18 @@ def wait_idle(pids: list[int], timeout: float = 120.0) -> None:
             return
 
 
-def page_open_seconds(url: str) -> float | str:
+def wait_spare(served, count: int, timeout: float = 120.0) -> None:
+    """Until the server has started `count` warm spares (the log says so)."""
+    deadline = time.monotonic() + timeout
+    while len(served.logged_pids("spare door started")) < count:
+        if time.monotonic() > deadline:
+            raise RuntimeError("no warm spare was started")
+        time.sleep(0.1)
+
+
+def page_open_seconds(served) -> float | str:
     """Seconds from asking Chromium for the page to the code screen on it (warm: the second
-    of two opens)."""
+    of two opens, once a spare is up again, as when participants arrive minutes apart)."""
     from tests.doors import browser
     from tests.doors.steps import ASK_CODE
 
@@ -61,9 +70,10 @@ def page_open_seconds(url: str) -> float | str:
         return reason
     with browser.chromium() as driver:
         seconds = []
-        for _ in range(2):
+        for opened in range(2):
+            wait_spare(served, opened + 1)
             started = time.perf_counter()
-            tab = browser.Tab.open(driver, url)
+            tab = browser.Tab.open(driver, served.url)
             tab.wait_for(ASK_CODE, timeout=60)
             seconds.append(time.perf_counter() - started)
             tab.close()
@@ -129,7 +139,7 @@ def main() -> None:
         made = make_door_study(Path(work) / "study", participants=3)
         served = Served(made.folder, Path(work) / "serve.log", max_participants=TABS + 1)
         try:
-            opened = page_open_seconds(served.url)
+            opened = page_open_seconds(served)
             # P001 agrees once (cold), then comes back twice: the last is the warm figure.
             first = WsTab(served.port)
             first.wait_for(ASK_CODE, timeout=60)

@@ -150,13 +150,15 @@ class Spare:
         self.download_manager = download_manager
         self.service: StudyAppService | None = None
         self._refill: asyncio.Task[None] | None = None
+        self._reaped: asyncio.Future[None] | None = None
         self._closed = False
 
-    async def take(self) -> StudyAppService | None:
-        """The warm process, if one is up (the caller attaches it); a new one is started."""
+    def take(self) -> StudyAppService | None:
+        """The warm process, if one is up (the caller attaches it); a new one is started.
+        Never waits, so the caller's check of the cap and its count of tabs stay together."""
         service, self.service = self.service, None
         if service is not None and not service.alive:
-            await service.stop()  # it ended by itself: reaped, not handed out
+            self._reaped = asyncio.ensure_future(service.stop())  # ended by itself
             service = None
         self.refill()
         return service
@@ -192,9 +194,10 @@ class Spare:
     async def close(self) -> None:
         """Stop the spare and any spare being started (the server is going)."""
         self._closed = True
-        if self._refill is not None:
-            with contextlib.suppress(BaseException):
-                await self._refill
+        for pending in (self._refill, self._reaped):
+            if pending is not None:
+                with contextlib.suppress(BaseException):
+                    await pending
         service, self.service = self.service, None
         if service is not None:
             await service.stop()

@@ -206,7 +206,7 @@ class StudyServer(Server):
         websocket = web.WebSocketResponse(heartbeat=15, max_msg_size=MAX_WEBSOCKET_MESSAGE)
         width = max(1, min(to_int(request.query.get("width", "80"), 80), 500))
         height = max(1, min(to_int(request.query.get("height", "24"), 24), 200))
-        warm = await self.spare.take()
+        warm = self.spare.take()
         service = warm or StudyAppService(
             join_argv(self.folder),
             write_bytes=websocket.send_bytes,
