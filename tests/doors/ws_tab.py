@@ -25,6 +25,10 @@ class WsTab:
             f"ws://127.0.0.1:{port}/ws?width={columns}&height={lines}",
             origin=f"http://127.0.0.1:{port}",
             max_size=None,
+            # Frames are buffered however long the test leaves them unread, so the client
+            # always answers the server's heartbeat (a full queue would stop its reading).
+            max_queue=None,
+            ping_interval=None,
             open_timeout=20,
         )
         self.socket: ClientConnection = self._connection.__enter__()
