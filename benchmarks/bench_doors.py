@@ -51,9 +51,9 @@ def wait_idle(pids: list[int], timeout: float = 120.0) -> None:
 
 
 def wait_spare(served, count: int, timeout: float = 120.0) -> None:
-    """Until the server has started `count` warm spares (the log says so)."""
+    """Until `count` warm spares have been up (drawn their first frame; the log says so)."""
     deadline = time.monotonic() + timeout
-    while len(served.logged_pids("spare door started")) < count:
+    while len(served.logged_pids("spare door ready")) < count:
         if time.monotonic() > deadline:
             raise RuntimeError("no warm spare was started")
         time.sleep(0.1)

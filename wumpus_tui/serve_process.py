@@ -28,6 +28,8 @@ QUIT_GRACE = 3.0
 """Seconds the app has to leave after the quit, then again after SIGHUP, before SIGKILL."""
 SPARE_SIZE = (80, 24)
 """The size a warm spare starts at (a tab resizes it when it takes it)."""
+SPARE_READY_TIMEOUT = 120.0
+"""Seconds a spare's first frame is waited for, to log that it is ready."""
 
 
 def join_argv(folder: Path) -> list[str]:
@@ -52,6 +54,8 @@ class StudyAppService(AppService):
         self.argv = argv
         self.drawn = False
         """The app has sent its first frame (before that, a quit would not be read)."""
+        self.first_frame = asyncio.Event()
+        """Set with `drawn`, for whoever waits for the app to be up."""
 
     async def _open_app_process(
         self, width: int = 80, height: int = 24
@@ -80,6 +84,7 @@ class StudyAppService(AppService):
     async def on_data(self, payload: bytes) -> None:
         """A frame for the page (the app is up)."""
         self.drawn = True
+        self.first_frame.set()
         await super().on_data(payload)
 
     async def stop(self) -> None:
@@ -151,6 +156,7 @@ class Spare:
         self.service: StudyAppService | None = None
         self._refill: asyncio.Task[None] | None = None
         self._reaped: asyncio.Future[None] | None = None
+        self._ready: asyncio.Future[None] | None = None
         self._closed = False
 
     def take(self) -> StudyAppService | None:
@@ -190,10 +196,20 @@ class Spare:
             return
         self.service = service
         log.info("spare door started (process %s)", service.pid)
+        self._ready = asyncio.ensure_future(self._log_ready(service))
+
+    @staticmethod
+    async def _log_ready(service: StudyAppService) -> None:
+        """Log once a spare has drawn (the page will show its screen at once)."""
+        with contextlib.suppress(TimeoutError):
+            await asyncio.wait_for(service.first_frame.wait(), SPARE_READY_TIMEOUT)
+            log.info("spare door ready (process %s)", service.pid)
 
     async def close(self) -> None:
         """Stop the spare and any spare being started (the server is going)."""
         self._closed = True
+        if self._ready is not None:
+            self._ready.cancel()
         for pending in (self._refill, self._reaped):
             if pending is not None:
                 with contextlib.suppress(BaseException):
