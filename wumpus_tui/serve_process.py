@@ -28,6 +28,8 @@ QUIT_GRACE = 3.0
 """Seconds the app has to leave after the quit, then again after SIGHUP, before SIGKILL."""
 SPARE_SIZE = (80, 24)
 """The size a warm spare starts at (a tab resizes it when it takes it)."""
+MAX_PRELUDE = 256 * 1024
+"""Bytes of a spare's first output kept (the modes and its first screen fit many times)."""
 SPARE_READY_TIMEOUT = 120.0
 """Seconds a spare's first frame is waited for, to log that it is ready."""
 
@@ -56,6 +58,9 @@ class StudyAppService(AppService):
         """The app has sent its first frame (before that, a quit would not be read)."""
         self.first_frame = asyncio.Event()
         """Set with `drawn`, for whoever waits for the app to be up."""
+        self.prelude: bytearray | None = None
+        """A spare's first output, kept for the tab that takes it: the terminal modes the app
+        sets once at its start (cursor hidden, bracketed paste, mouse, focus) come only there."""
 
     async def _open_app_process(
         self, width: int = 80, height: int = 24
@@ -85,6 +90,10 @@ class StudyAppService(AppService):
         """A frame for the page (the app is up)."""
         self.drawn = True
         self.first_frame.set()
+        if self.prelude is not None:
+            if len(self.prelude) < MAX_PRELUDE:
+                self.prelude += payload
+            return
         await super().on_data(payload)
 
     async def stop(self) -> None:
@@ -138,6 +147,9 @@ class StudyAppService(AppService):
         self.remote_write_bytes = write_bytes
         self.remote_write_str = write_str
         self.remote_close = close
+        prelude, self.prelude = self.prelude, None
+        if prelude:
+            await write_bytes(bytes(prelude))
         if (width, height) == SPARE_SIZE:  # the same size would redraw only what changed
             await self.set_terminal_size(width - 1, height)
         await self.set_terminal_size(width, height)
@@ -186,6 +198,7 @@ class Spare:
             close=_discard,
             download_manager=self.download_manager,
         )
+        service.prelude = bytearray()
         try:
             await service.start(*SPARE_SIZE)
         except OSError as error:

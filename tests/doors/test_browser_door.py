@@ -5,6 +5,7 @@ page, a screenshot of the board, and a closed tab's process ending.
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -45,6 +46,11 @@ def test_a_participant_plays_in_the_browser(
     saved for a person to look at."""
     tab = Tab.open(driver, web_server.url)
     keys = Keyboard(tab)
+    keys.wait_for(ASK_CODE, timeout=40)
+    # The terminal modes the app sets once at its start reached the page (a tab given the
+    # warm spare gets them replayed): the cursor hidden, bracketed paste on.
+    assert tab.screen.screen.cursor.hidden
+    assert (2004 << 5) in tab.screen.screen.mode  # pyte keeps private modes shifted by 5
     enter_code(keys, door_study.codes["P002"], ENTER)
     keys.wait_for(CONSENT, timeout=30)
     keys.send(ENTER)
@@ -56,7 +62,10 @@ def test_a_participant_plays_in_the_browser(
     keys.send(" ")
     keys.wait_for(f"{GAME} 2 of")
     time.sleep(0.5)  # the page draws the frame it received
-    shot = tmp_path / "board.png"
+    # Kept with the test's temporary folder (pytest keeps the last three runs), or in
+    # $DOORS_SCREENSHOT_DIR when set, for a person to look at.
+    shot = Path(os.environ.get("DOORS_SCREENSHOT_DIR") or tmp_path) / "board.png"
+    shot.parent.mkdir(parents=True, exist_ok=True)
     assert driver.save_screenshot(str(shot))
     print(f"screenshot of the board: {shot}")
     assert shot.stat().st_size > 10_000 and png_size(shot) == (1280, 800)
