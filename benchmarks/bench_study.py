@@ -7,11 +7,13 @@ frame is `bench_tui`'s); `study status` and `study report` on 200 participants <
 beside the export's `study_tables` alone (the floor: every session file read and
 validated once); `study simulate --participants 24` <= 2x the same rounds run by
 `experiment` (24 sessions, 3 rounds each: 8 seeds per condition), both writing their
-session files, both on 2 workers, timed in the same run.
+session files, both on 2 workers, timed in the same run (wall and CPU time; the verdict on
+CPU time, which the machine's changing load does not move).
 """
 
 from __future__ import annotations
 
+import resource
 import sys
 import tempfile
 import time
@@ -21,6 +23,23 @@ from benchmarks.timing import best_of, print_table, verdict
 
 SLIP = 0.1
 ROUNDS = 2  # corrective rounds after round 0: 3 rounds per participant
+
+
+def timed(work: object) -> tuple[float, float]:
+    """Wall seconds and CPU seconds (this process and its finished workers) of `work()`.
+
+    The verdict is on CPU time: two shared cores under other people's load make wall times
+    of two runs minutes apart incomparable, while the work each one does is not.
+    """
+
+    def cpu() -> float:
+        own = resource.getrusage(resource.RUSAGE_SELF)
+        children = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+    start, start_cpu = time.perf_counter(), cpu()
+    work()  # type: ignore[operator]
+    return time.perf_counter() - start, cpu() - start_cpu
 
 
 def synthesise(folder: Path, base: Path, total: int) -> None:
@@ -77,27 +96,30 @@ def main() -> None:
 
         Study.create(root / "pilot", settings)
         warm_up(SLIP)  # torch imported before either is timed (both fork from this process)
-        start = time.perf_counter()
-        simulate_study(root / "pilot", 24, seed=0, workers=2)
-        simulated = time.perf_counter() - start
-        start = time.perf_counter()
-        for condition in settings.conditions:
-            run_experiment(
-                ExperimentSettings(
-                    slips=(SLIP,),
-                    rounds=ROUNDS,
-                    seeds=tuple(range(8)),
-                    condition=condition,  # type: ignore[arg-type]
-                    sessions_dir=root / f"experiment-{condition}",
-                    workers=2,
+        simulated = timed(lambda: simulate_study(root / "pilot", 24, seed=0, workers=2))
+
+        def experiment_run() -> None:
+            for condition in settings.conditions:
+                run_experiment(
+                    ExperimentSettings(
+                        slips=(SLIP,),
+                        rounds=ROUNDS,
+                        seeds=tuple(range(8)),
+                        condition=condition,  # type: ignore[arg-type]
+                        sessions_dir=root / f"experiment-{condition}",
+                        workers=2,
+                    )
                 )
-            )
-        experiment = time.perf_counter() - start
-        ratio = simulated / experiment
+
+        experiment = timed(experiment_run)
+        wall, cpu = simulated[0] / experiment[0], simulated[1] / experiment[1]
         print_table(
             "study simulate --participants 24, 3 rounds each, vs experiment (same rounds)",
-            ["simulate s", "experiment s", "ratio", "target", "verdict"],
-            [[simulated, experiment, ratio, "<= 2x", verdict(ratio <= 2.0)]],
+            ["", "simulate s", "experiment s", "ratio", "target", "verdict"],
+            [
+                ["wall", simulated[0], experiment[0], wall, "-", "-"],
+                ["cpu", simulated[1], experiment[1], cpu, "<= 2x", verdict(cpu <= 2.0)],
+            ],
         )
 
         synthesise(root / "big", root / "pilot", 200)

@@ -14,7 +14,6 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from engine.demonstrations import now_iso
 from engine.loop.intervals import Interval, bootstrap_interval
@@ -24,7 +23,6 @@ from engine.study.report_data import (
     EXPLANATION_QUESTIONS,
     NEEDED_SHARE,
     ReportData,
-    StoredPolicies,
     report_data,
     stored_policies,
 )
@@ -240,31 +238,6 @@ def _interview(data: ReportData) -> list[str]:
     return lines
 
 
-PARALLEL_FROM = 40
-"""Participants from which the export's pass runs in a second process beside this one's."""
-
-
-def _read_sessions(study: Study, study_tables: Any) -> tuple[Any, StoredPolicies]:
-    """The export's tables and the stored policies: two passes over the session files.
-
-    Reading a file is most of a report's time; on a large study the export's pass runs in a
-    forked process while this one reads the policies (where fork exists).
-    """
-    import multiprocessing
-
-    if (
-        len(study.participants()) < PARALLEL_FROM
-        or "fork" not in multiprocessing.get_all_start_methods()
-    ):
-        return study_tables(study.sessions_dir), stored_policies(study)
-    from concurrent.futures import ProcessPoolExecutor
-
-    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
-        future = pool.submit(study_tables, study.sessions_dir)
-        policies = stored_policies(study)
-        return future.result(), policies
-
-
 def write_report(study: Study, out: Path) -> ReportFiles:
     """Write the report of `study` into the folder `out` (made if need be; files replaced).
 
@@ -277,8 +250,11 @@ def write_report(study: Study, out: Path) -> ReportFiles:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise StudyError(f"cannot be made ({error.strerror or error})", path=out) from error
-    tables, policies = _read_sessions(study, study_tables)
-    data = report_data(study, tables, policies)
+    # Two passes over the files: the export's (read and validated: its tables, and which
+    # files it skipped) and the stored policies'. Measured here, a forked second process for
+    # one of them was slower than both in turn on two busy cores, so they run in turn.
+    tables = study_tables(study.sessions_dir)
+    data = report_data(study, tables, stored_policies(study))
     # The export refuses to replace an earlier export unless told (where it can be told):
     # a report is written again on every run.
     options = {"force": True} if "force" in inspect.signature(write_tables).parameters else {}

@@ -166,14 +166,13 @@ def test_escaping_helpers() -> None:
     assert fenced(["x ``` y"]).startswith("````text\n")
 
 
-def test_status_and_report_read_in_processes_give_the_same(
+def test_status_read_in_processes_and_a_second_report_give_the_same(
     reported: tuple[Study, Path], monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     study, out = reported
     monkeypatch.setattr("engine.study.status.PARALLEL_FROM", 1)
     assert study.status(workers=2) == study.status(workers=1)
-    monkeypatch.setattr("engine.study.report.PARALLEL_FROM", 1)
-    files = write_report(study, tmp_path / "again")
+    files = write_report(study, tmp_path / "again")  # written twice: the same numbers
     assert json.loads(files.numbers.read_text()) == json.loads((out / "report.json").read_text())
 
 
