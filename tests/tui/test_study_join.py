@@ -6,10 +6,11 @@ from __future__ import annotations
 
 import json
 import threading
+import time
 from pathlib import Path
 
 import pytest
-from textual.widgets import Input
+from textual.widgets import Input, Markdown
 
 from engine.study import Study
 from tests.tui.conftest import play_one, wait_until
@@ -85,8 +86,9 @@ async def test_wrong_code_then_right_code_consent_game_quit_and_resume(tmp_path:
         # Consent was given: straight back to the game where they stopped.
         await wait_until(pilot, lambda: isinstance(again.screen, StudyDemonstrationScreen))
         assert len(again.session.demonstrations) == 1
-        heading = str(again.screen.query_one("#demo-heading").render())
-        assert "2 of 2" in heading
+        heading = again.screen.query_one("#demo-heading")
+        await wait_until(pilot, lambda: str(heading.render()))
+        assert "2 of 2" in str(heading.render())
 
 
 async def test_the_whole_study_to_done(tmp_path: Path) -> None:
@@ -174,16 +176,21 @@ async def test_the_shared_wait_is_shown_and_enforced_off_the_event_loop(tmp_path
         for _ in range(5):  # five wrong codes: the limit is reached
             await type_code(pilot, app, "ZZZZ-ZZZ2")
         assert all(t is not threading.main_thread() for t in threads)  # scrypt off the loop
+        # Four more failures at another door (another process): the count is shared, and
+        # the wait doubles to 16 s.
+        attempts = made.folder / "attempts.json"
+        times = json.loads(attempts.read_text())["failures"]
+        attempts.write_text(json.dumps({"failures": times + [time.time()] * 4}))
         await type_code(pilot, app, made.codes["P001"])  # the right code, but too soon
-        assert checked[-1].check.wait_seconds > 0
-        assert message_of(app).startswith("Please wait ")
+        assert checked[-1].check.wait_seconds > 8
+        assert message_of(app).startswith("Please wait 1")  # 16 or 15 seconds
         assert "before" in message_of(app) and isinstance(app.screen, StudyCodeScreen)
         asked = len(threads)
         await pilot.press("enter")  # again during the wait: refused here, the study not asked
         assert len(threads) == asked
         assert message_of(app).startswith("Please wait ")
     count = json.loads((made.folder / "attempts.json").read_text())["failures"]
-    assert len(count) == 5  # the try during the wait was not checked, so not counted
+    assert len(count) == 9  # the tries during the wait were not checked, so not counted
 
 
 async def test_an_unreadable_session_tells_the_participant_and_logs_the_details(tmp_path):
@@ -245,3 +252,21 @@ async def test_the_door_writes_no_settings_file(tmp_path: Path) -> None:
     after = sorted(p.relative_to(made.folder) for p in made.folder.rglob("*"))
     assert after == before
     assert app.settings_path is None
+
+
+async def test_hostile_consent_text_stays_text_and_is_bounded(tmp_path: Path) -> None:
+    made = make_study(tmp_path / "study")
+    hostile = "# Consent [bold red]now[/]\n\n\x1b[2J\x07Press [link=file:///etc]here[/link].\n"
+    (made.folder / "consent.md").write_text(hostile + "word " * 20_000, encoding="utf-8")
+    app = door_app(made.folder)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await type_code(pilot, app, made.codes["P001"])
+        assert isinstance(app.screen, StudyConsentScreen)
+        await wait_until(pilot, lambda: bool(app.screen.query("#consent Markdown, #consent")))
+        await pilot.pause()
+        shown = app.screen.query_one("#consent", Markdown).source
+        assert "[bold red]now[/]" in shown and "[link=file:///etc]" in shown  # as written
+        assert "\x1b" not in shown and "\x07" not in shown  # escapes and bells removed
+        assert len(shown) < 41_000  # bounded: the rest is not drawn
+        first = app.screen.query_one("#consent", Markdown).children[0]
+        assert "Consent [bold red]now[/]" in str(first.render())  # drawn as text
