@@ -234,6 +234,8 @@ def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
                 refused += 1
         assert opened >= 1 and opened + refused == 100
         hostile.pump()
+        # The megabyte never reached the app: the server dropped the message whole.
+        assert "dropped 1000012 characters" in served.log.read_text(errors="replace")
 
         status, _, _ = raw_get(served.port, "/")
         assert status in (200, 503)
