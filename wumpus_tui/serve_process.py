@@ -28,6 +28,10 @@ QUIT_GRACE = 3.0
 """Seconds the app has to leave after the quit, then again after SIGHUP, before SIGKILL."""
 SPARE_SIZE = (80, 24)
 """The size a warm spare starts at (a tab resizes it when it takes it)."""
+MAX_PRELUDE = 256 * 1024
+"""Bytes of a spare's first output kept (the modes and its first screen fit many times)."""
+SPARE_READY_TIMEOUT = 120.0
+"""Seconds a spare's first frame is waited for, to log that it is ready."""
 
 
 def join_argv(folder: Path) -> list[str]:
@@ -52,6 +56,11 @@ class StudyAppService(AppService):
         self.argv = argv
         self.drawn = False
         """The app has sent its first frame (before that, a quit would not be read)."""
+        self.first_frame = asyncio.Event()
+        """Set with `drawn`, for whoever waits for the app to be up."""
+        self.prelude: bytearray | None = None
+        """A spare's first output, kept for the tab that takes it: the terminal modes the app
+        sets once at its start (cursor hidden, bracketed paste, mouse, focus) come only there."""
 
     async def _open_app_process(
         self, width: int = 80, height: int = 24
@@ -80,6 +89,11 @@ class StudyAppService(AppService):
     async def on_data(self, payload: bytes) -> None:
         """A frame for the page (the app is up)."""
         self.drawn = True
+        self.first_frame.set()
+        if self.prelude is not None:
+            if len(self.prelude) < MAX_PRELUDE:
+                self.prelude += payload
+            return
         await super().on_data(payload)
 
     async def stop(self) -> None:
@@ -133,6 +147,9 @@ class StudyAppService(AppService):
         self.remote_write_bytes = write_bytes
         self.remote_write_str = write_str
         self.remote_close = close
+        prelude, self.prelude = self.prelude, None
+        if prelude:
+            await write_bytes(bytes(prelude))
         if (width, height) == SPARE_SIZE:  # the same size would redraw only what changed
             await self.set_terminal_size(width - 1, height)
         await self.set_terminal_size(width, height)
@@ -150,13 +167,16 @@ class Spare:
         self.download_manager = download_manager
         self.service: StudyAppService | None = None
         self._refill: asyncio.Task[None] | None = None
+        self._reaped: asyncio.Future[None] | None = None
+        self._ready: asyncio.Future[None] | None = None
         self._closed = False
 
-    async def take(self) -> StudyAppService | None:
-        """The warm process, if one is up (the caller attaches it); a new one is started."""
+    def take(self) -> StudyAppService | None:
+        """The warm process, if one is up (the caller attaches it); a new one is started.
+        Never waits, so the caller's check of the cap and its count of tabs stay together."""
         service, self.service = self.service, None
         if service is not None and not service.alive:
-            await service.stop()  # it ended by itself: reaped, not handed out
+            self._reaped = asyncio.ensure_future(service.stop())  # ended by itself
             service = None
         self.refill()
         return service
@@ -178,6 +198,7 @@ class Spare:
             close=_discard,
             download_manager=self.download_manager,
         )
+        service.prelude = bytearray()
         try:
             await service.start(*SPARE_SIZE)
         except OSError as error:
@@ -188,13 +209,24 @@ class Spare:
             return
         self.service = service
         log.info("spare door started (process %s)", service.pid)
+        self._ready = asyncio.ensure_future(self._log_ready(service))
+
+    @staticmethod
+    async def _log_ready(service: StudyAppService) -> None:
+        """Log once a spare has drawn (the page will show its screen at once)."""
+        with contextlib.suppress(TimeoutError):
+            await asyncio.wait_for(service.first_frame.wait(), SPARE_READY_TIMEOUT)
+            log.info("spare door ready (process %s)", service.pid)
 
     async def close(self) -> None:
         """Stop the spare and any spare being started (the server is going)."""
         self._closed = True
-        if self._refill is not None:
-            with contextlib.suppress(BaseException):
-                await self._refill
+        if self._ready is not None:
+            self._ready.cancel()
+        for pending in (self._refill, self._reaped):
+            if pending is not None:
+                with contextlib.suppress(BaseException):
+                    await pending
         service, self.service = self.service, None
         if service is not None:
             await service.stop()
