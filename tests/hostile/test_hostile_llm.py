@@ -161,27 +161,32 @@ def test_a_key_the_server_echoes_is_redacted_before_anything_sees_it(
     assert KEY.encode() not in session.to_json_bytes()  # redacted before the file's guard
 
 
-async def test_an_echoed_key_never_reaches_the_results_screen(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+async def test_an_echoed_key_never_reaches_the_results_screen(tmp_path: Path) -> None:
+    # The round's session goes from the worker to the screen in memory: only the file's bytes
+    # were redacted, so the screen showed `Bearer sk-test-...`.
     from textual.widgets import Markdown
 
-    from engine.session import SessionStore
-    from tests.tui.conftest import build_app, saved_session
+    from engine.session import session_status
+    from tests.tui.conftest import build_app, saved_session, wait_until
+    from tests.tui.fakes import fill_round
     from wumpus_tui.screens.results import ResultsScreen
 
     reply = good_reply(markdown=f"## What I was sent\nAuthorization: Bearer {KEY}")
     with answering("openai", json.dumps(reply)) as fake:
         explanation = explainer("openai", fake.url).explain(make_context())
+
+    def runner(session, **_: Any):  # type: ignore[no-untyped-def]
+        index = session_status(session).round
+        yield fill_round(session, index).with_round_changes(index, explanation=explanation)
+
     folder = tmp_path / "sessions"
     folder.mkdir()
-    session = saved_session(folder, "Eve", rounds=1)
-    store = SessionStore(folder)
-    store.save(store.load(session.id).with_round_changes(0, explanation=explanation))
-    app = build_app(folder, session=session.id)
+    saved_session(folder, "Eve", demonstrations=15)
+    app = build_app(folder, round_runner=runner)
     async with app.run_test(size=(100, 30)) as pilot:
+        await pilot.press("enter")  # 15 games given: the round runs
+        await wait_until(pilot, lambda: isinstance(app.screen, ResultsScreen))
         await pilot.pause()
-        assert isinstance(app.screen, ResultsScreen), app.screen
         text = "\n".join(str(widget.source) for widget in app.screen.query(Markdown))
         assert "Bearer [redacted]" in text and KEY not in text
 
