@@ -123,13 +123,12 @@ def reply_memory() -> list[list[object]]:
 
 
 def big_session(path: Path, limit: int) -> None:
-    """A valid session file just under `limit` bytes (many long demonstrations)."""
+    """A valid session file just under `limit` bytes (copies of its longest game: each one a
+    game the world could have played, which loading checks)."""
     from tests.faults.fault_helpers import sample_bytes
 
-    raw = json.loads(sample_bytes(4, 0))
-    demo = raw["demonstrations"][0]
-    step = demo["steps"][0]
-    demo = {**demo, "steps": [step] * 100}
+    raw = json.loads(sample_bytes(8, 0))
+    demo = max(raw["demonstrations"], key=lambda game: len(game["steps"]))
     size = len(json.dumps(raw))
     one = len(json.dumps(demo, indent=1)) + 2
     count = int((limit - size) / one)

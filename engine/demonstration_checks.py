@@ -8,23 +8,22 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterable
+from functools import cache
 
 from engine.demonstrations import Demonstration
 from engine.errors import DemonstrationError
 from engine.world.config import WorldConfig
-from engine.world.dynamics import (
-    monster_moves,
-    move_table,
-    outcome_before_monster_moves,
-    step_reward,
-)
+from engine.world.dynamics import move_table, step_reward
+from engine.world.maps import WorldMap
 
 
 def validate_demonstration(config: WorldConfig, demo: Demonstration) -> None:
     """Raise `DemonstrationError` unless every step of `demo` is possible in `config`'s world."""
     world_map = config.world_map
     track = set(world_map.track)
-    moves = move_table(world_map)
+    moves = _moves(world_map)
+    neighbours = world_map.track_neighbours
+    ncells, holes, goal = world_map.ncells, world_map.holes, world_map.goal
     where = f"demonstration {demo.id!r}"
     if not demo.steps:
         raise DemonstrationError(f"{where} has no steps")
@@ -45,7 +44,7 @@ def validate_demonstration(config: WorldConfig, demo: Demonstration) -> None:
         step = demo.steps[k - 1]
         at = f"{where}, step {k}"
         for name, cell in (("agent", agent), ("agent", next_agent)):
-            if not 0 <= cell < world_map.ncells:
+            if not 0 <= cell < ncells:
                 raise DemonstrationError(
                     f"{at}: {name} cell {cell} is outside the {config.map_name} map"
                 )
@@ -56,14 +55,23 @@ def validate_demonstration(config: WorldConfig, demo: Demonstration) -> None:
             raise DemonstrationError(
                 f"{at}: the executed action differs from the intended one in a world without slip"
             )
-        if moves[agent, step.executed_action] != next_agent:
+        if moves[agent][step.executed_action] != next_agent:
             raise DemonstrationError(
                 f"{at}: action {step.executed_action} from cell {agent} cannot reach cell "
                 f"{next_agent}"
             )
-        outcome = outcome_before_monster_moves(world_map, next_agent, monster)
+        # outcome_before_monster_moves and monster_moves, inlined: files are checked on load
+        outcome = (
+            "hole"
+            if next_agent in holes
+            else "goal"
+            if next_agent == goal
+            else "eaten"
+            if next_agent == monster
+            else None
+        )
         if outcome is None:
-            if next_monster not in monster_moves(world_map, monster):
+            if next_monster not in (neighbours[monster] or (monster,)):
                 raise DemonstrationError(
                     f"{at}: the monster cannot move from cell {monster} to cell {next_monster}"
                 )
@@ -74,7 +82,7 @@ def validate_demonstration(config: WorldConfig, demo: Demonstration) -> None:
         last = k == len(demo.steps)
         if outcome is not None and not last:
             raise DemonstrationError(f"{at}: the episode ended ({outcome}) but more steps follow")
-        if abs(step.reward - step_reward(outcome)) > 1e-9:
+        if abs(step.reward - _REWARDS[outcome]) > 1e-9:
             raise DemonstrationError(
                 f"{at}: reward {step.reward} does not match the world's {step_reward(outcome)}"
             )
@@ -91,6 +99,16 @@ def validate_demonstration(config: WorldConfig, demo: Demonstration) -> None:
         raise DemonstrationError(
             f"{where}: recorded return {demo.return_} but steps sum to {total}"
         )
+
+
+_REWARDS = {outcome: step_reward(outcome) for outcome in (None, "hole", "goal", "eaten")}
+
+
+@cache
+def _moves(world_map: WorldMap) -> tuple[tuple[int, ...], ...]:
+    """`move_table` as nested tuples: indexing them is several times faster than numpy's
+    element access, and every step of every game of a file is checked on load."""
+    return tuple(tuple(int(cell) for cell in row) for row in move_table(world_map))
 
 
 def validate_demonstrations(config: WorldConfig, demos: Iterable[Demonstration]) -> None:

@@ -15,7 +15,7 @@ from fault_helpers import Cases, FaultyStorage, sample_session
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from engine.session import SessionError, SessionSaveError, SessionStore
+from engine.session import SessionError, SessionSaveError, SessionStore, WorldSettings
 from engine.session.storage import temporary_path
 
 OPERATIONS = ("write_new", "chmod", "replace", "fsync_dir")
@@ -27,7 +27,8 @@ CODES = {errno.ENOSPC: "disk is full", errno.EROFS: "read-only", errno.EACCES: "
 def test_failed_save_keeps_the_previous_file(tmp_path: Path, operation: str, code: int) -> None:
     storage = FaultyStorage(code=code)
     store = SessionStore(tmp_path / "sessions", storage=storage)
-    handle = store.create("Disk fault")
+    # The sample's games were played on ice (slip 0.1): a file is checked against its world.
+    handle = store.create("Disk fault", world=WorldSettings(slip=0.1))
     handle.session = handle.session.changed(demonstrations=sample_session().demonstrations[:2])
     handle.save()
     before = handle.path.read_bytes()
@@ -83,7 +84,7 @@ def test_random_fault_schedules_never_lose_a_saved_demonstration(
     def check(schedule: list[tuple[set[str], int]]) -> None:
         storage = FaultyStorage()
         store = SessionStore(tmp_path / f"s{next(counter)}", storage=storage)
-        with store.create("Schedule") as handle:
+        with store.create("Schedule", world=WorldSettings(slip=0.1)) as handle:
             on_disk = 0  # demonstrations in the file after the last save that fully succeeded
             for count, (failing, code) in enumerate(schedule, start=1):
                 handle.session = handle.session.changed(demonstrations=demos[:count])
