@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-RATE_SUM_TOLERANCE = 1e-6
-"""How far from 1 the four outcome rates may sum (rounding of exact evaluations)."""
+RATE_SUM_TOLERANCE = 0.005
+"""How far from 1 the four outcome rates may sum: half a percentage point, so rates rounded
+by hand or by another tool still load, and rates summing to 4 (each shown as 100%) do not."""
 
 
 class EvaluationResult(BaseModel):
@@ -30,7 +31,7 @@ class EvaluationResult(BaseModel):
         total = self.win_rate + self.eaten_rate + self.hole_rate + self.timeout_rate
         if abs(total - 1.0) > RATE_SUM_TOLERANCE:
             raise ValueError(
-                f"the four outcome rates sum to {total:.6g}; every game ends one of the four "
+                f"the four outcome rates sum to {total:.3g}; every game ends one of the four "
                 "ways, so they must sum to 1"
             )
         return self
