@@ -13,7 +13,7 @@ from engine.attribution.types import FeatureSummary
 from engine.evaluation_result import EvaluationResult
 from engine.explanation.catalogue import feature_catalogue
 from engine.explanation.prompts import EXPLANATION, MANUAL, load_template
-from engine.explanation.standing import Standing, best_win_rate
+from engine.explanation.standing import AT_BEST_MARGIN, Standing, best_win_rate
 from engine.features import FEATURE_NAMES
 from engine.world import WorldConfig
 
@@ -299,7 +299,8 @@ def standing_text(context: ExplanationContext) -> str:
     ]
     if standing.at_best:
         lines.append(
-            "- THE AGENT IS AT ITS BEST (within 2 points of the best and never out of moves). "
+            f"- THE AGENT IS AT ITS BEST (within {100 * AT_BEST_MARGIN:g} points of the best "
+            "and never out of moves). "
             'Say so first, in plain words ("it wins as often as anyone can on this map"), '
             "suggest finishing, give an EMPTY list of recommendations and assess no feature "
             "as `wrong`: how the reward is shaped does not change how it plays now."

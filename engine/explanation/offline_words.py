@@ -11,7 +11,7 @@ from engine.evaluation_result import EvaluationResult
 from engine.explanation.context import OUTCOME_WORDS, ExplanationContext
 from engine.explanation.effect_words import effect_label, verdict
 from engine.explanation.game_words import drawn_again_words
-from engine.explanation.standing import Standing
+from engine.explanation.standing import AT_BEST_MARGIN, Standing
 
 TITLES = {
     "distance_to_goal": "Distance to the goal",
@@ -118,6 +118,7 @@ def details_lines(
             "",
             f"Best win rate on this map (exact): {standing.best:.1%}; the agent's (exact where "
             f"known): {standing.agent.win_rate:.1%}; at its best: "
-            f"{'yes' if at_best else 'no'} (within 2 points of the best, never out of moves).",
+            f"{'yes' if at_best else 'no'} (within {100 * AT_BEST_MARGIN:g} points of the best, "
+            "never out of moves).",
         ]
     return lines

@@ -80,10 +80,10 @@ class Standing:
         wins, best = of_100(self.agent.win_rate), of_100(self.best)
         if self.at_best:
             if best >= 100:
-                luck = "it wins every game"
+                luck = "every game"
             else:
                 luck = (
-                    f"it wins about {wins} of 100 games; on this slippery ice no way of "
+                    f"about {wins} of 100 games; on this slippery ice no way of "
                     "playing wins more"
                 )
             return (
