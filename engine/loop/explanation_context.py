@@ -61,24 +61,19 @@ def explanation_context(session: Session, index: int) -> ExplanationContext:
         )
     previous = tuple(r.evaluation for r in session.rounds[:index] if r.evaluation is not None)
     weights = record.training_weights
-    games: list[TrainingGame] = []
-    stalled: list[str] = []
-    for demo_id in record.training_set:
-        if weights.get(demo_id, 1.0) > 0:
-            demo = session.demonstration(demo_id)
-            label = session.game_label(demo_id)
+    learned = {d for d in record.training_set if weights.get(d, 1.0) > 0}
+    games: list[TrainingGame] = []  # in the order played, as the games list shows them
+    for demo in session.demonstrations:
+        if demo.id in learned:
             games.append(
                 TrainingGame(
-                    label=label,
+                    label=session.game_label(demo.id),
                     round=demo.round,
                     outcome=demo.outcome,
                     drawn_again=demo.round < index,
                 )
             )
-            if demo.outcome == "timeout":
-                stalled.append(label)
-    games.sort(key=lambda game: int(game.label.split()[-1]))
-    stalled.sort(key=lambda label: int(label.split()[-1]))
+    stalled = [game.label for game in games if game.outcome == "timeout"]
     # Left out of this round: excluded games it could have learned from (its own or earlier
     # rounds') and did not; a game excluded after the round trained on it was still learned.
     trained = set(record.training_set)
