@@ -83,8 +83,7 @@ class Standing:
                 luck = "every game"
             else:
                 luck = (
-                    f"about {wins} of 100 games; on this slippery ice no way of "
-                    "playing wins more"
+                    f"about {wins} of 100 games; on this slippery ice no way of playing wins more"
                 )
             return (
                 "The agent is at its best: it wins as often as anyone can on this map "
