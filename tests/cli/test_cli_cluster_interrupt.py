@@ -75,7 +75,8 @@ def test_interrupting_a_ray_run_keeps_only_complete_sessions(tmp_path: Path) -> 
     entries = store.list()
     assert entries and all(entry.ok for entry in entries), [e.error for e in entries]
     assert len(entries) < 8, "interrupted before the end: some sessions were never written"
-    for entry in entries:  # written whole: every round, the last one marked finished
-        session = store.load(entry.path)
-        assert len(session.rounds) == 4
+    for entry in entries:  # written whole: the last round trained marked finished (a
+        session = store.load(entry.path)  # person told the agent is at its best stops early)
+        assert 1 <= len(session.rounds) <= 4
         assert session.rounds[-1].choice == "finish"
+        assert all(r.evaluation is not None for r in session.rounds)
