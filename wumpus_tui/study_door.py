@@ -9,26 +9,25 @@ everything a participant may reach follows from these three, so a key walk over 
 screens they lead to checks the whole door.
 
 The study itself (codes, consent, the session's creation) is the Textual-free
-`engine.study`; the door only asks it, from threads where it is slow (scrypt, the lock).
+`engine.study`; the door's screens ask it from threads (`study_entry`: scrypt, the lock).
 """
 
 from __future__ import annotations
 
-import contextlib
 import sys
-import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from wumpus_tui.study_entry import TROUBLE_TEXT, log_for_researcher
+
 if TYPE_CHECKING:
-    from textual.message import Message
     from textual.screen import Screen
 
     from engine.session import Session, SessionStatus
     from engine.study import Participant, Study
     from wumpus_tui.app import WumpusApp
-    from wumpus_tui.messages import CodeChecked, ConsentDeclined, ParticipantEntered
+    from wumpus_tui.messages import ConsentDeclined, ParticipantEntered
 
 
 DONE_TITLE = "You have finished the study"
@@ -46,12 +45,6 @@ DECLINED_TEXT = (
 """What a participant who declined the consent reads."""
 
 TROUBLE_TITLE = "Your session cannot be opened"
-TROUBLE_TEXT = (
-    "Your session cannot be opened just now. Nothing you did is lost. Please tell the researcher."
-)
-"""What a participant is told when their files cannot be used (the details: the log)."""
-CHECK_TROUBLE_TEXT = "Your code cannot be checked just now. Please tell the researcher."
-"""What a participant is told when the study's files cannot be read to check a code."""
 
 
 @dataclass
@@ -170,59 +163,6 @@ class StudyDoor:
             f"Your work is saved.{unfinished}\n"
             "To go on where you stopped, run the same command again and type your code."
         )
-
-
-def check_code(door: StudyDoor, typed: str) -> CodeChecked:
-    """Check a typed code (in a thread: one scrypt per participant, the study's lock); what
-    the code screen is told. A study that cannot be read says so in plain words and logs
-    why."""
-    from wumpus_tui.messages import CodeChecked
-
-    try:
-        return CodeChecked(door.study.check_code(typed))
-    except Exception as error:  # the door must answer whatever failed; the log says what
-        log_for_researcher(door, "A code could not be checked:\n" + traceback.format_exc())
-        return CodeChecked(None, participant_words(error, CHECK_TROUBLE_TEXT))
-
-
-def enter_study(door: StudyDoor, participant: Participant, agreed: bool | None) -> Message:
-    """Store the consent (`agreed` True or False; None: given before) and, unless declined,
-    open the participant's own session (created on the first join). Runs in a thread (the
-    study's lock, the session's file); returns the message for the screen that asked.
-    """
-    from wumpus_tui.messages import ConsentDeclined, ParticipantEntered
-
-    try:
-        if agreed is False:
-            door.study.record_consent(participant.id, False)
-            return ConsentDeclined()
-        if agreed:
-            participant = door.study.record_consent(participant.id, True)
-        return ParticipantEntered(door.study.open_participant_session(participant))
-    except Exception as error:  # the participant is told plainly; the researcher's log says what
-        log_for_researcher(door, f"Participant {participant.id}:\n" + traceback.format_exc())
-        words = participant_words(error, TROUBLE_TEXT)
-        return ConsentDeclined(words) if agreed is False else ParticipantEntered(None, words)
-
-
-def participant_words(error: BaseException, otherwise: str) -> str:
-    """What a participant is told about `error`: the study's words when it wrote them for
-    a participant (e.g. "your session is open in another window"), else `otherwise`; never
-    a path or a traceback (a researcher's message names files)."""
-    from engine.study import StudyError
-
-    if isinstance(error, StudyError) and str(error) != error.details:
-        return str(error)
-    return otherwise
-
-
-def log_for_researcher(door: StudyDoor, text: str) -> None:
-    """Write `text` to the study's log (a participant never sees it); failures are ignored:
-    the participant's message does not depend on it."""
-    from wumpus_tui.error_log import write_log
-
-    with contextlib.suppress(OSError):
-        write_log(door.log_folder, text)
 
 
 def make_door_app(folder: Path, **options: Any) -> WumpusApp:

@@ -117,7 +117,7 @@ class StudyCodeScreen(WumpusScreen[None]):
     @work(thread=True, exclusive=True, exit_on_error=False, group="study-code")
     def _check(self, typed: str) -> None:
         """The study's check, off the event loop; its answer comes back as a message."""
-        from wumpus_tui.study_door import check_code
+        from wumpus_tui.study_entry import check_code
 
         self.post_message(check_code(self.door, typed))
 
@@ -146,7 +146,7 @@ class StudyCodeScreen(WumpusScreen[None]):
     @work(thread=True, exclusive=True, exit_on_error=False, group="study-enter")
     def _enter(self, participant: Participant) -> None:
         """Open the participant's session (consent given at an earlier join), off the loop."""
-        from wumpus_tui.study_door import enter_study
+        from wumpus_tui.study_entry import enter_study
 
         self.post_message(enter_study(self.door, participant, None))
 

@@ -90,7 +90,7 @@ class StudyConsentScreen(WumpusScreen[None]):
     @work(thread=True, exclusive=True, exit_on_error=False, group="study-consent")
     def _store(self, agreed: bool) -> None:
         """The study stores the answer (and opens the session) off the event loop."""
-        from wumpus_tui.study_door import enter_study
+        from wumpus_tui.study_entry import enter_study
 
         self.post_message(enter_study(self.door, self.participant, agreed))
 
