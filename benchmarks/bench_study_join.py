@@ -1,15 +1,16 @@
 """`study join` to the first game: a fresh process opens the study, the participant's code is
-typed, the consent agreed, and the first game is on screen (its session made on the way).
+entered, the consent agreed, and the first game is on screen (its session made on the way).
 
-Target (issue 22): ≤ 1 s warm: the program's own time (launch to the code screen's first
-frame, then Enter on the code to the consent, then Enter on the consent to the first game),
-not the person's typing; warm as a person finds it (the interpreter's and the disk's caches
-warm: the best of a few launches after one that warms them, and the app's warm-up import
-of the training stack over while the code is typed, as it is for anyone who types). The
-baseline in the same run is the ordinary app's way to a first game (a fresh process, then n,
-Enter: a new session with the defaults), so the ratio says what the door adds (the study's
-files, one scrypt per participant, the consent, the session made in the study) whatever the
-machine's load. The study has 24 participants.
+Target (issue 22): ≤ 1 s warm: the program's own time, launch to the code screen's first
+frame, plus Enter on the code to the consent and Enter on the consent to the first game
+drawn; not the person's reading and typing (the code is put in its field; the steps start
+once the app's warm-up import of the training stack is over, as it is while anyone types).
+Warm: the best of a few launches after one that warms the caches. The app runs headless and
+is driven from a 2 ms timer (no test pilot: its waits for idle would be most of the time).
+The baseline in the same run is the ordinary app's way to a first game (a fresh process,
+then n, Enter: a new session with the defaults), so the ratio says what the door adds (the
+study opened and validated before the first frame, one scrypt, the consent, the session
+made in the study) whatever the machine's load. The study has 24 participants.
 """
 
 from __future__ import annotations
@@ -29,22 +30,37 @@ JOIN_TARGET = 1.0
 PARTICIPANTS = 24
 
 COMMON = """
-import asyncio, sys, time
+import sys, time
+from textual import events
 
-async def until(app, name):
-    while type(app.screen).__name__ != name:
-        await asyncio.sleep(0.002)
+def driver(steps):
+    # on_ready: say when the first frame is up, then play `steps` (screen name, action) as
+    # fast as the app answers, once the warm-up is over (a person reads and types first).
+    def ready(app):
+        print("FRAME", time.time(), flush=True)
+        state = {"step": 0, "start": None}
 
-async def keyed(pilot, app, keys, name):
-    # Seconds from the keys to the screen `name` drawn.
-    start = time.perf_counter()
-    await pilot.press(*keys)
-    await until(app, name)
-    await pilot.pause()
-    return time.perf_counter() - start
+        def tick():
+            if any(not w.is_finished for w in app.workers) and state["start"] is None:
+                return  # the warm-up import: over while a person types
+            name = type(app.screen).__name__
+            if state["step"] < len(steps) and name == steps[state["step"]][0]:
+                if state["start"] is None:
+                    state["start"] = time.perf_counter()
+                steps[state["step"]][1](app)
+                state["step"] += 1
+            elif state["step"] == len(steps) and name == FIRST_GAME:
+                state["step"] += 1
+                def drawn():
+                    print("STEPS", time.perf_counter() - state["start"], flush=True)
+                    app.exit()
+                app.call_after_refresh(drawn)
 
-def ready(app):
-    print("FRAME", time.time(), flush=True)
+        app.set_interval(0.002, tick)
+    return ready
+
+def enter(app):
+    app.post_message(events.Key("enter", "\\r"))
 """
 
 JOIN = (
@@ -52,17 +68,15 @@ JOIN = (
     + """
 from pathlib import Path
 from wumpus_tui.study_door import make_door_app
+FIRST_GAME = "StudyDemonstrationScreen"
 
-async def main():
-    app = make_door_app(Path(sys.argv[1]), on_ready=ready)
-    async with app.run_test(size=(80, 24)) as pilot:
-        await app.workers.wait_for_complete()  # the warm-up, over while a person types
-        steps = await keyed(pilot, app, [*sys.argv[2], "enter"], "StudyConsentScreen")
-        steps += await keyed(pilot, app, ["enter"], "StudyDemonstrationScreen")
-        print("STEPS", steps, flush=True)
-        app.exit()
+def code(app):
+    # The code as a person leaves it in the field (the typing is theirs), then Enter.
+    app.screen.query_one("#code").value = sys.argv[2]
+    enter(app)
 
-asyncio.run(main())
+steps = [("StudyCodeScreen", code), ("StudyConsentScreen", enter)]
+make_door_app(Path(sys.argv[1]), on_ready=driver(steps)).run(headless=True, size=(80, 24))
 """
 )
 
@@ -70,16 +84,13 @@ ORDINARY = (
     COMMON
     + """
 from wumpus_tui.factory import make_app
+FIRST_GAME = "DemonstrationScreen"
 
-async def main():
-    app = make_app(sys.argv[1], examples_dir=None, on_ready=ready)
-    async with app.run_test(size=(80, 24)) as pilot:
-        await app.workers.wait_for_complete()
-        steps = await keyed(pilot, app, ["n", "enter"], "DemonstrationScreen")
-        print("STEPS", steps, flush=True)
-        app.exit()
+def new(app):
+    app.post_message(events.Key("n", "n"))
 
-asyncio.run(main())
+steps = [("HomeScreen", new), ("NewSessionScreen", enter)]
+make_app(sys.argv[1], examples_dir=None, on_ready=driver(steps)).run(headless=True, size=(80, 24))
 """
 )
 
