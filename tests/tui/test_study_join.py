@@ -88,7 +88,7 @@ async def test_wrong_code_then_right_code_consent_game_quit_and_resume(tmp_path:
         assert len(again.session.demonstrations) == 1
         heading = again.screen.query_one("#demo-heading")
         await wait_until(pilot, lambda: str(heading.render()))
-        assert "2 of 2" in str(heading.render())
+        assert "Game 2 · 1 of 2 counted" in str(heading.render())
 
 
 async def test_the_whole_study_to_done(tmp_path: Path) -> None:

@@ -2,8 +2,9 @@
 
 The text is the researcher's `consent.md`, shown as plain markdown: Textual's `Markdown`
 reads it as markdown, never as Rich or Textual markup (brackets stay brackets), links are
-not followed, and it is cut at `shown_markdown`'s bound (the study has already removed
-escapes and control characters). Agreeing or declining is stored by the study under its
+not followed, and it is drawn within the one bound on markdown from outside
+(`BudgetedMarkdown`: by characters and by what it costs to draw; the study has already
+removed escapes and control characters). Agreeing or declining is stored by the study under its
 lock, in a thread (a concurrent `study add` may hold it); a decline stores only that fact.
 """
 
@@ -15,11 +16,11 @@ from textual import work
 from textual.app import ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import VerticalScroll
-from textual.widgets import Footer, Markdown, Static
+from textual.widgets import Footer, Static
 
 from wumpus_tui.messages import ConsentDeclined, ParticipantEntered
 from wumpus_tui.screens.base import WumpusScreen
-from wumpus_tui.screens.results import shown_markdown
+from wumpus_tui.widgets.budgeted_markdown import BudgetedMarkdown
 
 if TYPE_CHECKING:
     from engine.study import Participant
@@ -56,7 +57,7 @@ class StudyConsentScreen(WumpusScreen[None]):
         """A heading, the consent text (scrollable) and the two keys in words."""
         yield Static("Before you start: please read this", classes="heading")
         with VerticalScroll(id="consent-box"):
-            yield Markdown(shown_markdown(self.text), id="consent", open_links=False)
+            yield BudgetedMarkdown(self.text, id="consent")
         yield Static(KEYS, id="consent-keys", classes="dialog-keys")
         yield Static("", id="consent-message", markup=False)
         yield Footer(compact=True)
