@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from engine.attribution.composite import PairRewards
 from engine.attribution.shapley import (
     DEFAULT_MAX_BATCH_ROWS,
     RewardFunction,
@@ -124,6 +125,7 @@ def attribute_reward(
     method: Method = "direct",
     row_states: ArrayLike | None = None,
     max_batch_rows: int = DEFAULT_MAX_BATCH_ROWS,
+    pair_rewards: PairRewards | None = None,
 ) -> Attribution:
     """Exact interventional Shapley values of `reward_function` at `rows`, and their summary.
 
@@ -132,7 +134,10 @@ def attribute_reward(
     (m,) their visit counts (positive). All 2**d coalitions are evaluated, in float64:
     `method="direct"` in numpy (fast, no numba compile), `"shap"` with shap's exact explainer
     (the reference; about 5 s on its first call in a process). `max_batch_rows` bounds the
-    rows passed to the reward function in one call (direct method only).
+    rows passed to the reward function in one call (direct method only). `pair_rewards`
+    evaluates the same function from parts of rows (direct method only): pass
+    `network.pair_rewards` for a `RewardNetwork`, whose first layer then runs once per part
+    rather than once per composite row; the values are the same to rounding.
     """
     names = tuple(feature_names)
     n_features = len(names)
@@ -157,7 +162,7 @@ def attribute_reward(
 
     if method == "direct":
         values, base_value = direct_shapley_values(
-            reward_function, bg, data, max_batch_rows=max_batch_rows
+            reward_function, bg, data, max_batch_rows=max_batch_rows, pair_rewards=pair_rewards
         )
     elif method == "shap":
         values, base_value = shap_exact_values(reward_function, bg, data)

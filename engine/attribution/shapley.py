@@ -14,6 +14,15 @@ from math import factorial
 
 import numpy as np
 
+from engine.attribution.composite import (
+    PairRewards,
+    ValueGrid,
+    checked_rewards,
+    distinct_code_rewards,
+    evaluate_pairs,
+    row_pair_rewards,
+)
+
 RewardFunction = Callable[[np.ndarray], np.ndarray]
 """The learned reward as a numpy function: float64 features (n, d) -> rewards (n,)."""
 
@@ -32,13 +41,7 @@ def evaluate_reward(reward_function: RewardFunction, x: np.ndarray) -> np.ndarra
     The reward function belongs to another module, so its output shape is checked here
     ((n,) or (n, 1) are accepted) rather than trusted.
     """
-    out = np.asarray(reward_function(x), dtype=np.float64)
-    if out.shape not in ((len(x),), (len(x), 1)):
-        raise ValueError(
-            f"reward_function returned shape {out.shape} for input of shape {x.shape}; "
-            f"expected ({len(x)},)"
-        )
-    return out.reshape(len(x))
+    return checked_rewards(reward_function(x), len(x))
 
 
 def coalition_masks(n_features: int) -> np.ndarray:
@@ -77,18 +80,17 @@ class _CoalitionBlock:
 
     v(S, x) = mean over background b of f(x_S, b_rest) depends on x only through x_S and on b
     only through b_rest, so explained rows that agree on S and background rows that agree on
-    the rest give the same composite row. Evaluating each distinct one once is exact and cuts
-    the work several-fold, since most features take few values on a map.
+    the rest give the same composite row. Parts are held as value indices of a `ValueGrid`.
     """
 
     mask: np.ndarray
     """Which features are present (taken from the explained row), bool (d,)."""
     present: np.ndarray
-    """Distinct values of the explained rows' present features (p, |S|)."""
+    """Distinct value indices of the explained rows' present features, int64 (p, |S|)."""
     row_to_present: np.ndarray
     """For each explained row, its index into `present` (m,)."""
     absent: np.ndarray
-    """Distinct values of the background's absent features (u, d - |S|)."""
+    """Distinct value indices of the background's absent features, int64 (u, d - |S|)."""
     counts: np.ndarray
     """How many background rows share each `absent` value, float64 (u,)."""
 
@@ -102,7 +104,7 @@ def _distinct(columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _coalition_blocks(
     background: np.ndarray, rows: np.ndarray, masks: np.ndarray
 ) -> list[_CoalitionBlock]:
-    """One `_CoalitionBlock` per coalition in `masks`, for `rows` against `background`."""
+    """One `_CoalitionBlock` per coalition in `masks`, for index tables `rows` and `background`."""
     blocks = []
     for mask in masks:
         present, row_to_present, _ = _distinct(rows[:, mask])
@@ -111,40 +113,39 @@ def _coalition_blocks(
     return blocks
 
 
-def _plan_calls(
-    blocks: list[_CoalitionBlock], max_batch_rows: int
-) -> list[list[tuple[int, int, int]]]:
-    """Pack (block, first present row, end present row) jobs into calls of bounded size.
-
-    Each call holds at most `max_batch_rows` composite rows; one block whose background part
-    alone is larger still makes a call of one present row (the budget bounds, never refuses).
-    """
-    calls: list[list[tuple[int, int, int]]] = []
-    current: list[tuple[int, int, int]] = []
-    used = 0
-    for k, block in enumerate(blocks):
-        size = len(block.absent)
-        step = max(1, max_batch_rows // size)
-        for start in range(0, len(block.present), step):
-            end = min(len(block.present), start + step)
-            n_rows = (end - start) * size
-            if current and used + n_rows > max_batch_rows:
-                calls.append(current)
-                current, used = [], 0
-            current.append((k, start, end))
-            used += n_rows
-    if current:
-        calls.append(current)
-    return calls
+def _shared_block_rewards(
+    pair_rewards: PairRewards, grid: ValueGrid, blocks: list[_CoalitionBlock], max_batch_rows: int
+) -> list[np.ndarray]:
+    """f at every composite row of every block (p, u), each distinct row evaluated once."""
+    codes = [
+        ((b.present @ grid.strides[b.mask])[:, None] + (b.absent @ grid.strides[~b.mask])[None, :])
+        for b in blocks
+    ]
+    rewards, inverse = distinct_code_rewards(
+        pair_rewards, grid, np.concatenate([c.reshape(-1) for c in codes]), max_batch_rows
+    )
+    out, offset = [], 0
+    for c in codes:
+        out.append(rewards[inverse[offset : offset + c.size]].reshape(c.shape))
+        offset += c.size
+    return out
 
 
-def _composite_rows(block: _CoalitionBlock, start: int, end: int) -> np.ndarray:
-    """Composite rows (x_S, b_rest) for present rows start..end of `block`, present-major."""
-    n_present, n_absent = end - start, len(block.absent)
-    composite = np.empty((n_present, n_absent, len(block.mask)))
-    composite[:, :, block.mask] = block.present[start:end, None, :]
-    composite[:, :, ~block.mask] = block.absent[None, :, :]
-    return composite.reshape(n_present * n_absent, len(block.mask))
+def _block_rewards(
+    pair_rewards: PairRewards, grid: ValueGrid, block: _CoalitionBlock, max_batch_rows: int
+) -> np.ndarray:
+    """f at the composite rows of one block (p, u): when codes would overflow int64."""
+    present_columns, absent_columns = np.flatnonzero(block.mask), np.flatnonzero(~block.mask)
+    present = np.stack(
+        [grid.values[c][block.present[:, j]] for j, c in enumerate(present_columns)], axis=1
+    )
+    absent = np.stack(
+        [grid.values[c][block.absent[:, j]] for j, c in enumerate(absent_columns)], axis=1
+    )
+    p, u = len(present), len(absent)
+    evaluate = pair_rewards(present, absent, block.mask)
+    first, second = np.repeat(np.arange(p), u), np.tile(np.arange(u), p)
+    return evaluate_pairs(evaluate, first, second, max_batch_rows).reshape(p, u)
 
 
 def direct_shapley_values(
@@ -153,13 +154,17 @@ def direct_shapley_values(
     rows: np.ndarray,
     *,
     max_batch_rows: int = DEFAULT_MAX_BATCH_ROWS,
+    pair_rewards: PairRewards | None = None,
 ) -> tuple[np.ndarray, float]:
     """Exact interventional Shapley values of `rows` (m, d) against `background` (n, d).
 
     Returns (values (m, d), base value E f over the background). For each row x and
     coalition S, v(S, x) = mean over background b of f(x_S, b_rest); the empty coalition is
     the base value and the full one f(x). The distinct composite rows of all other
-    coalitions go to `reward_function` in calls of at most `max_batch_rows` rows.
+    coalitions (each evaluated once, however many coalitions share it) go to the reward
+    function in calls of at most `max_batch_rows` rows: through `pair_rewards` when given
+    (the same function evaluated from parts, e.g. `RewardNetwork.pair_rewards`, faster),
+    else by building the rows for `reward_function`.
     """
     n_features = rows.shape[1]
     masks = coalition_masks(n_features)
@@ -169,20 +174,16 @@ def direct_shapley_values(
     coalition_values[:, 0] = base_value
     coalition_values[:, full] = evaluate_reward(reward_function, rows)
 
-    blocks = _coalition_blocks(background, rows, masks[1:full])
-    present_values = [np.empty(len(block.present)) for block in blocks]
-    for call in _plan_calls(blocks, max_batch_rows):
-        composite = np.concatenate([_composite_rows(blocks[k], a, b) for k, a, b in call])
-        out = evaluate_reward(reward_function, composite)
-        offset = 0
-        for k, start, end in call:
-            block = blocks[k]
-            size = (end - start) * len(block.absent)
-            f = out[offset : offset + size].reshape(end - start, len(block.absent))
-            present_values[k][start:end] = f @ block.counts / len(background)
-            offset += size
-    for k, block in enumerate(blocks):
-        coalition_values[:, k + 1] = present_values[k][block.row_to_present]
+    pairs = pair_rewards if pair_rewards is not None else row_pair_rewards(reward_function)
+    grid = ValueGrid(background, rows)
+    blocks = _coalition_blocks(grid.indices(background), grid.indices(rows), masks[1:full])
+    if grid.fits:
+        block_rewards = _shared_block_rewards(pairs, grid, blocks, max_batch_rows)
+    else:
+        block_rewards = [_block_rewards(pairs, grid, b, max_batch_rows) for b in blocks]
+    for k, (block, f) in enumerate(zip(blocks, block_rewards, strict=True)):
+        present_values = f @ block.counts / len(background)
+        coalition_values[:, k + 1] = present_values[block.row_to_present]
     return coalition_values @ shapley_weights(n_features), base_value
 
 
