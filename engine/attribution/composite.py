@@ -92,7 +92,7 @@ def compact(codes: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
     seen = np.zeros(size, dtype=bool)
     seen[codes] = True
     distinct = np.flatnonzero(seen)
-    position = np.empty(size, dtype=np.int64)
+    position = np.empty(size, dtype=np.int32 if len(distinct) < 1 << 31 else np.int64)
     position[distinct] = np.arange(len(distinct))
     return distinct, position[codes]
 

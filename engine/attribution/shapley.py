@@ -95,20 +95,34 @@ class _CoalitionBlock:
     """How many background rows share each `absent` value, float64 (u,)."""
 
 
-def _distinct(columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Distinct rows of `columns` (k, c), the index of each row among them, and their counts."""
-    values, inverse, counts = np.unique(columns, axis=0, return_inverse=True, return_counts=True)
-    return values, inverse.reshape(-1), counts.astype(np.float64)
+def _distinct(
+    table: np.ndarray, columns: np.ndarray, strides: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distinct rows of `table[:, columns]` (int64), each row's index among them, and counts.
+
+    With `strides` (the grid's codes fit int64) the rows are told apart by their codes, a
+    1-D sort; else by `np.unique(axis=0)`, several times slower.
+    """
+    part = table[:, columns]
+    if strides is None:
+        values, inverse, counts = np.unique(
+            part, axis=0, return_inverse=True, return_counts=True
+        )
+        return values, inverse.reshape(-1), counts.astype(np.float64)
+    _, first, inverse, counts = np.unique(
+        part @ strides[columns], return_index=True, return_inverse=True, return_counts=True
+    )
+    return part[first], inverse.reshape(-1), counts.astype(np.float64)
 
 
 def _coalition_blocks(
-    background: np.ndarray, rows: np.ndarray, masks: np.ndarray
+    background: np.ndarray, rows: np.ndarray, masks: np.ndarray, strides: np.ndarray | None
 ) -> list[_CoalitionBlock]:
     """One `_CoalitionBlock` per coalition in `masks`, for index tables `rows` and `background`."""
     blocks = []
     for mask in masks:
-        present, row_to_present, _ = _distinct(rows[:, mask])
-        absent, _, counts = _distinct(background[:, ~mask])
+        present, row_to_present, _ = _distinct(rows, mask, strides)
+        absent, _, counts = _distinct(background, ~mask, strides)
         blocks.append(_CoalitionBlock(mask, present, row_to_present, absent, counts))
     return blocks
 
@@ -176,7 +190,10 @@ def direct_shapley_values(
 
     pairs = pair_rewards if pair_rewards is not None else row_pair_rewards(reward_function)
     grid = ValueGrid(background, rows)
-    blocks = _coalition_blocks(grid.indices(background), grid.indices(rows), masks[1:full])
+    strides = grid.strides if grid.fits else None
+    blocks = _coalition_blocks(
+        grid.indices(background), grid.indices(rows), masks[1:full], strides
+    )
     if grid.fits:
         block_rewards = _shared_block_rewards(pairs, grid, blocks, max_batch_rows)
     else:

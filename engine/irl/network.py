@@ -7,12 +7,13 @@ function without torch, from any thread, and pickles — what SHAP and sessions 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from engine.irl.reward_shape import RewardShape, terminal_rows
+from engine.irl.reward_shape import TERMINAL_FEATURES, RewardShape, terminal_rows
 
 if TYPE_CHECKING:
     import torch
@@ -65,6 +66,41 @@ class RewardNetwork:
                 x = np.maximum(x, 0.0)
         return self.shape(x[:, 0], terminal_rows(np.asarray(features)))
 
+    def pair_rewards(
+        self, first: np.ndarray, second: np.ndarray, mask: np.ndarray
+    ) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        """The rewards of rows built from two parts, for exact Shapley values (DESIGN §7).
+
+        Row k of the returned function's call `(first_index, second_index)` holds
+        `first[first_index[k]]` at the columns where `mask` is True and
+        `second[second_index[k]]` at the others. The first layer is linear, so it is
+        computed once per part (`first @ W1[:, mask].T + b1` and `second @ W1[:, ~mask].T`)
+        and a row's pre-activation is the sum of its two parts' rows: no rows are built and
+        no K=5 matmul runs per row. Likewise a row is terminal when either part has a zero
+        distance. Equal to `self(rows)` up to float rounding (~1e-16).
+        """
+        (w1, b1), *rest = self.layers
+        mask = np.asarray(mask, dtype=bool)
+        first_pre = np.asarray(first, np.float64) @ w1[:, mask].T + b1
+        second_pre = np.ascontiguousarray(np.asarray(second, np.float64) @ w1[:, ~mask].T)
+        first_terminal = _terminal_part(first, np.flatnonzero(mask))
+        second_terminal = _terminal_part(second, np.flatnonzero(~mask))
+        last_weight, last_bias = rest[-1]
+
+        def evaluate(first_index: np.ndarray, second_index: np.ndarray) -> np.ndarray:
+            x = np.take(first_pre, first_index, axis=0)
+            x += np.take(second_pre, second_index, axis=0)
+            np.maximum(x, 0.0, out=x)
+            for weight, bias in rest[:-1]:
+                x = x @ weight.T
+                x += bias
+                np.maximum(x, 0.0, out=x)
+            raw = x @ last_weight[0] + last_bias[0]
+            terminal = first_terminal[first_index] | second_terminal[second_index]
+            return self.shape(raw, terminal)
+
+        return evaluate
+
     @classmethod
     def from_torch(cls, network: torch.nn.Sequential, shape: RewardShape | float) -> RewardNetwork:
         """Copy a `build_torch_network` network's weights out of torch.
@@ -104,6 +140,16 @@ class RewardNetwork:
                 )
             layers.append((weight, bias))
         return cls(layers=tuple(layers), shape=_as_shape(shape))
+
+
+def _terminal_part(part: np.ndarray, columns: np.ndarray) -> np.ndarray:
+    """Which rows of `part` (the feature `columns` of some rows) already make a row terminal:
+    a zero in one of its `TERMINAL_FEATURES` columns."""
+    terminal = np.zeros(len(part), dtype=bool)
+    for j, column in enumerate(columns):
+        if column in TERMINAL_FEATURES:
+            terminal |= np.asarray(part)[:, j] == 0
+    return terminal
 
 
 def _as_shape(shape: RewardShape | float) -> RewardShape:
