@@ -59,8 +59,7 @@ def checked_rewards(out: object, n_rows: int) -> np.ndarray:
     values = np.asarray(out, dtype=np.float64)
     if values.shape not in ((n_rows,), (n_rows, 1)):
         raise ValueError(
-            f"reward_function returned shape {values.shape} for {n_rows} rows; "
-            f"expected ({n_rows},)"
+            f"reward_function returned shape {values.shape} for {n_rows} rows; expected ({n_rows},)"
         )
     return values.reshape(n_rows)
 

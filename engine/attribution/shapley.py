@@ -105,9 +105,7 @@ def _distinct(
     """
     part = table[:, columns]
     if strides is None:
-        values, inverse, counts = np.unique(
-            part, axis=0, return_inverse=True, return_counts=True
-        )
+        values, inverse, counts = np.unique(part, axis=0, return_inverse=True, return_counts=True)
         return values, inverse.reshape(-1), counts.astype(np.float64)
     _, first, inverse, counts = np.unique(
         part @ strides[columns], return_index=True, return_inverse=True, return_counts=True
@@ -191,9 +189,7 @@ def direct_shapley_values(
     pairs = pair_rewards if pair_rewards is not None else row_pair_rewards(reward_function)
     grid = ValueGrid(background, rows)
     strides = grid.strides if grid.fits else None
-    blocks = _coalition_blocks(
-        grid.indices(background), grid.indices(rows), masks[1:full], strides
-    )
+    blocks = _coalition_blocks(grid.indices(background), grid.indices(rows), masks[1:full], strides)
     if grid.fits:
         block_rewards = _shared_block_rewards(pairs, grid, blocks, max_batch_rows)
     else:

@@ -326,24 +326,25 @@ def _attribute(run: _Run) -> Changes:
     from engine.features import feature_matrix
     from engine.model import TabularModel
 
-    reward_function = run.learned.reward_function if run.learned is not None else None
-    if reward_function is None:  # resumed after training: the saved network, else relearn
-        reward_function = stored_reward_function(run.record)
-    if reward_function is None:
+    network = run.learned.network if run.learned is not None else None
+    if network is None:  # resumed after training: the saved network, else relearn
+        network = stored_reward_function(run.record)
+    if network is None:
         run.learned = _learn(run, "Re-learning the reward to explain it")
-        reward_function = run.learned.reward_function
+        network = run.learned.network
     run.report(Stage.ATTRIBUTE, 0.0, "Working out what the agent pays attention to")
     model = TabularModel.from_config(run.session.world.to_config())
     background = feature_matrix(model)
     demos = [run.session.demonstration(i) for i in run.record.training_set]
     state_ids, counts = visited_states(demos, model.state_index)
     attribution = attribute_reward(
-        reward_function,
+        network,
         background,
         background[state_ids],
         counts,
         method=run.options.attribution_method,
         row_states=state_ids,
+        pair_rewards=network.pair_rewards,  # the first layer once per part of a row
     )
     changes: Changes = {
         **run.pipeline_notes(attribution_method=run.options.attribution_method),

@@ -6,13 +6,13 @@ saved, not one retrained with whatever the defaults are now.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from engine.session.models import RoundRecord
 
 if TYPE_CHECKING:
     from engine.irl import IRLSettings
+    from engine.irl.network import RewardNetwork
 
 
 def stored_irl_settings(record: RoundRecord) -> IRLSettings | None:
@@ -37,8 +37,8 @@ def learner_settings(learner: str) -> IRLSettings:
     raise ValueError(f"learner must be 'people' or 'paper', got {learner!r}")
 
 
-def stored_reward_function(record: RoundRecord) -> Callable[[Any], Any] | None:
-    """The saved network of a trained round as a numpy reward function, if it was saved."""
+def stored_reward_function(record: RoundRecord) -> RewardNetwork | None:
+    """The saved network of a trained round (a numpy reward function), if it was saved."""
     if not record.reward_network:
         return None
     from engine.irl.network import RewardNetwork
