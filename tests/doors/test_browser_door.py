@@ -60,7 +60,7 @@ def test_a_participant_plays_in_the_browser(
         time.sleep(0.05)
     assert door_study.games("P002") == 1
     keys.send(" ")
-    keys.wait_for(f"{GAME} 2 of")
+    keys.wait_for(f"{GAME} 2 ·")
     time.sleep(0.5)  # the page draws the frame it received
     # Kept with the test's temporary folder (pytest keeps the last three runs), or in
     # $DOORS_SCREENSHOT_DIR when set, for a person to look at.

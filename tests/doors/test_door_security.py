@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 from websockets.exceptions import InvalidStatus
 
+from engine.study.attempts import ATTEMPTS_NAME
 from tests.doors import browser
 from tests.doors.conftest import DoorStudy
 from tests.doors.sshd import Sshd
@@ -209,6 +210,9 @@ def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
     """While P005 plays, another tab pastes 1 MB, sends 1,000 keys in about a second, and a
     third opens and closes 100 times: the server still answers, P005's game still moves,
     and no process is left from the storm."""
+    # The wrong codes of this module's other tests count in the study's shared limit (10
+    # minutes): start this one with none, or P005's right code may be asked to wait.
+    (door_study.folder / ATTEMPTS_NAME).unlink(missing_ok=True)
     player = WsTab(served.port)
     hostile = WsTab(served.port)
     try:

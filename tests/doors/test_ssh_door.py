@@ -47,7 +47,7 @@ def test_code_consent_game_then_a_drop_then_resume(
     login.send(ENTER)
     play_one_game(login, ARROWS.__getitem__, finished_games=0)
     login.send(" ")  # the next game
-    login.wait_for(f"{GAME} 2 of")
+    login.wait_for(f"{GAME} 2 ·")
     login.send(ARROWS["right"])  # a step into game 2, then the line drops
     login.drop()
     left = wait_for_no_processes(f"join {door_study.folder}", 30)
@@ -57,7 +57,7 @@ def test_code_consent_game_then_a_drop_then_resume(
     again = ssh_server.login()
     logins.append(again)
     enter_code(again, door_study.codes["P001"], ENTER)
-    again.wait_for(f"{GAME} 2 of", timeout=30)  # consent given before: straight to game 2
+    again.wait_for(f"{GAME} 2 ·", timeout=30)  # consent given before: straight to game 2
     again.drop()  # the module's fixture checks that the door left
     assert door_study.games("P001") == 1
 

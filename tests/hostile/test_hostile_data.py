@@ -105,7 +105,10 @@ def test_the_parquet_export_holds_no_escape_either(tmp_path: Path) -> None:
     folder = tmp_path / "sessions"
     folder.mkdir()
     (folder / f"{raw['id']}.json").write_text(json.dumps(raw), encoding="utf-8")
-    for file in write_tables(study_tables(folder), tmp_path / "pq", "parquet"):
+    written = write_tables(study_tables(folder), tmp_path / "pq", "parquet")
+    tables = [file for file in written if file.suffix == ".parquet"]  # schema.json beside them
+    assert len(tables) == 3
+    for file in tables:
         for column in pq.read_table(file).to_pylist():
             for value in column.values():
                 assert not (isinstance(value, str) and any(bad in value for bad in UNSAFE))

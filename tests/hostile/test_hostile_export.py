@@ -192,7 +192,9 @@ def test_a_big_integer_skips_and_names_its_file(
     path.write_text(json.dumps(data))
     tables = study_tables(study)
     assert [p.name for p, _ in tables.skipped] == ["example-two-rounds.json"]
-    assert "64-bit" in tables.skipped[0][1] or "number" in tables.skipped[0][1]
+    # Refused where it is read (a seed past 2**63 - 1 is not a session's), or by its column.
+    reason = tables.skipped[0][1]
+    assert "64-bit" in reason or "number" in reason or "less than or equal to" in reason
     written = write_tables(tables, tmp_path / "p", "parquet")
     assert len(written) == 4 and tables.sessions == 3
     from engine.session.export_imitation import imitation_export

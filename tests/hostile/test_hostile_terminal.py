@@ -159,7 +159,7 @@ def reach(folder: Path, screen: str) -> tuple[AppInPty, str | None, int]:
     if screen == "game":
         session = saved_session(folder, demonstrations=3)
         app = AppInPty("--sessions-dir", str(folder), "--session", session.id)
-        app.wait_for("Demonstration 4 of 15")
+        app.wait_for("Game 4 · 3 of 15 counted")
         app.type("\x1b[B")  # a move: a game under way (not kept, as the farewell says)
         return app, session.id, 3
     if screen == "training":
@@ -170,7 +170,7 @@ def reach(folder: Path, screen: str) -> tuple[AppInPty, str | None, int]:
     if screen == "results":
         session = saved_session(folder, rounds=1)
         app = AppInPty("--sessions-dir", str(folder), "--session", session.id)
-        app.wait_for("Round 0 results")
+        app.wait_for("Round 0 · the agent")
         return app, session.id, 15
     assert screen == "interview"
     session_id = at_interview(folder)
