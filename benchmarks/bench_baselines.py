@@ -81,6 +81,10 @@ def sb3_row(algorithm: str, steps: int, *, seed: int = 0, config: WorldConfig = 
     )
     start = time.perf_counter()
     model = getattr(stable_baselines3, algorithm)("MlpPolicy", env, seed=seed, device="cpu")
+    # A logger that writes nowhere: SB3's default leaves a folder in the temp dir per run.
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
     model.learn(total_timesteps=steps)
     seconds = time.perf_counter() - start
     policy = greedy_policy(config, lambda obs: model.predict(obs, deterministic=True)[0])
