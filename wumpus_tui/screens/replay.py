@@ -18,23 +18,15 @@ from textual.widgets import Footer, Static
 
 from engine.simulation import play_episode
 from wumpus_tui.episode import OUTCOME_WORDS, GridState, replay_frames
+from wumpus_tui.game_words import LEGEND as GAME_LEGEND
 from wumpus_tui.screens.base import WumpusScreen
 from wumpus_tui.widgets.legend import Legend
 from wumpus_tui.widgets.world_grid import WorldGrid
 
 SPEEDS = (1.0, 2.0, 4.0, 8.0, 16.0)
 """Steps per second the speed keys cycle through."""
-LEGEND = (
-    "A agent",
-    "M monster",
-    "H hole",
-    "G goal",
-    "S start",
-    "+ monster's path",
-    "· ice",
-    "X caught",
-)
-"""The grid's letters, one item each (the legend breaks lines between items only)."""
+LEGEND = ("A agent", *GAME_LEGEND[1:])
+"""The grid's letters as the game's legend has them, but the agent is not "you" here."""
 
 
 class ReplayScreen(WumpusScreen[None]):
