@@ -178,9 +178,10 @@ def test_union_alternatives_are_merged_into_one_plain_problem() -> None:
 
 
 def test_the_builders_games_could_have_been_played() -> None:
-    """conftest's games follow the world's rules (issue 13), by the rule a file is read by."""
-    from conftest import make_demo, make_session
+    """conftest's games follow the world's rules (issue 13), by the rule a file is read by.
 
+    (Its helpers come from the module's own import: at run time `conftest` in sys.modules may
+    be another folder's.)"""
     from engine.demonstration_checks import validate_demonstration
     from engine.world import WorldConfig
 
