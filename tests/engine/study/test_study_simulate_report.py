@@ -33,7 +33,11 @@ def reported(tmp_path_factory: pytest.TempPathFactory) -> tuple[Study, Path]:
     store = SessionStore(study.sessions_dir)
     with store.open("P001") as opened:
         answers = {**opened.session.interview.answers, "improve": HOSTILE}
-        opened.save(opened.session.changed(interview=Interview(answers=answers, completed_at="x")))
+        opened.save(
+            opened.session.changed(
+                interview=Interview(answers=answers, completed_at="2026-01-31T09:00:00+00:00")
+            )
+        )
     declined, broken = study.add_participants(2)
     study.record_consent(declined.participant.id, agreed=False)
     study.record_consent(broken.participant.id, agreed=True)
