@@ -217,7 +217,12 @@ def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
     hostile = WsTab(served.port)
     try:
         enter_code(player, door_study.codes["P005"], ENTER)
-        player.wait_for(CONSENT, timeout=30)
+        try:
+            player.wait_for(CONSENT, timeout=30)
+        except AssertionError:  # asked to wait by the shared limit: Enter again once allowed
+            player.wait_for("try your code again now", timeout=70)
+            player.send(ENTER)
+            player.wait_for(CONSENT, timeout=30)
         player.send(ENTER)
         player.wait_for(GAME, "Steps this game: 0", timeout=40)
         hostile.wait_for(ASK_CODE, timeout=40)
@@ -246,7 +251,9 @@ def test_a_hostile_participant_stops_no_one_else(served, door_study: DoorStudy):
         player.send(ARROWS["right"])
         player.wait_for("Steps this game: 1", timeout=20)
         deadline = time.monotonic() + 20
-        while len(served.join_processes()) > 3 and time.monotonic() < deadline:
+        while time.monotonic() < deadline and (
+            len(served.join_processes()) > 3 or len(served.tab_pids()) > 2
+        ):  # the storm's closed tabs end within seconds: wait for both counts, not one
             time.sleep(0.1)
         # The two tabs and at most one warm spare: the storm left nothing behind.
         assert len(served.tab_pids()) == 2, "the storm left tabs open"
